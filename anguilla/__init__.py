@@ -1,0 +1,32 @@
+"""anguilla: McMillen & Holmes (2006), *An elastic rod model for anguilliform swimming*,
+reproduced as a tested library and a collection of notebooks.
+
+Modules, one per concept of the paper:
+
+- :mod:`anguilla.taylor` -- Taylor's resistive drag and swimming diagrams (Sect. 2.2, eqs. 8-15)
+- :mod:`anguilla.elliptic` -- Jacobi elliptic functions through mpmath, in the paper's modulus k
+- :mod:`anguilla.cnoidal` -- cnoidal travelling waves and the Melnikov function (Sect. 2.3, App. A)
+- :mod:`anguilla.units` -- SI <-> the paper's units (cm, s, MPa, g/cm^3)
+- :mod:`anguilla.style` -- the one matplotlib style of the collection
+- :mod:`anguilla.validation` -- checks of user input with clear errors
+- :mod:`anguilla.catalogue` -- the notebooks of the collection
+
+Submodules are imported on first use, so that ``python3 -m anguilla`` can check the Python
+version and set up its environment before numpy is needed. (Keep this file free of syntax
+that old interpreters cannot parse.)
+"""
+import importlib
+
+__version__ = "0.1.0"
+
+_SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue")
+
+
+def __getattr__(name):
+    if name in _SUBMODULES:
+        return importlib.import_module("anguilla." + name)
+    raise AttributeError("module 'anguilla' has no attribute %r" % name)
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_SUBMODULES))

@@ -1,0 +1,40 @@
+"""The notebooks of the collection: which paper section and figures each reproduces.
+
+``python -m anguilla reproduce`` runs exactly these, in this order; a test checks that every
+notebook in ``notebooks/`` is listed here and in the README's table.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Notebook:
+    file: str  #: file name in notebooks/
+    section: str  #: paper section(s)
+    figures: str  #: paper figures reproduced
+    title: str
+    runtime: str  #: measured wall time with default parameters on 2 cores
+
+
+NOTEBOOKS = (
+    Notebook(
+        file="2.2-taylor-swimming-diagrams.ipynb",
+        section="2.2",
+        figures="Fig. 2 (both panels); R2 = 8000 curve of Figs. 8, 11",
+        title="Taylor's resistive drag and swimming diagrams",
+        runtime="15 s",
+    ),
+    Notebook(
+        file="2.3-cnoidal-waves-melnikov.ipynb",
+        section="2.3, App. A",
+        figures="cnoidal waves, librations, Melnikov function (eqs. 20-27, 65-67)",
+        title="Cnoidal travelling waves and the Melnikov analysis",
+        runtime="20 s",
+    ),
+)
+
+
+def files():
+    """File names of all notebooks, in reproduce order."""
+    return [nb.file for nb in NOTEBOOKS]

@@ -1,0 +1,119 @@
+"""Command-line interface: ``python -m anguilla`` (or the ``anguilla`` script).
+
+Sub-commands:
+
+``reproduce [NOTEBOOK ...]``
+    Execute notebooks with papermill into ``build/reproduce`` (figures in its ``figures/``).
+``test [PYTEST-ARGS ...]``
+    Run the whole test suite (unit tests and nbval regression of every notebook).
+``list``
+    The notebooks, with paper sections, figures and run times.
+
+Run from a source checkout, ``reproduce`` and ``test`` first set up the local virtual
+environment ``.venv`` from ``environment.txt`` (once) and run inside it; ``--no-venv`` uses
+the current environment instead.
+"""
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+
+from anguilla import __version__, _bootstrap
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog="python -m anguilla",
+        description="McMillen & Holmes (2006), an elastic rod model for anguilliform swimming: "
+        "reproduce the paper's figures and run the tests.",
+    )
+    parser.add_argument("--version", action="version", version=f"anguilla {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    rep = sub.add_parser(
+        "reproduce",
+        help="execute notebooks with papermill (all by default) into build/reproduce",
+        description="Execute the collection's notebooks with papermill, each in its own "
+        "process, writing executed copies and figures to OUTPUT (never over the committed "
+        "notebooks). Exits non-zero naming the notebook and cell that failed.",
+    )
+    rep.add_argument("notebooks", nargs="*", metavar="NOTEBOOK",
+                     help="notebook file names or prefixes, e.g. 2.2 (default: all)")
+    rep.add_argument("--output", default=None, metavar="DIR",
+                     help="output folder (default: build/reproduce in the checkout)")
+    rep.add_argument("--cell-timeout", type=float, default=600.0, metavar="SECONDS",
+                     help="per-cell execution timeout (default: 600)")
+    rep.add_argument("--jobs", type=int, default=1, metavar="N",
+                     help="notebooks run at once, each in its own process (default: 1)")
+    rep.add_argument("--no-venv", action="store_true",
+                     help="use the current Python environment instead of the checkout's .venv")
+
+    test = sub.add_parser(
+        "test",
+        help="run every test (unit tests and nbval regression of the notebooks)",
+        description="Run `python -m pytest` in the checkout (settings in pyproject.toml). "
+        "Extra arguments are passed to pytest.",
+    )
+    test.add_argument("--no-venv", action="store_true",
+                      help="use the current Python environment instead of the checkout's .venv")
+
+    sub.add_parser("list", help="list the notebooks with their paper sections and figures")
+    return parser
+
+
+def _cmd_list():
+    from anguilla import catalogue
+
+    for nb in catalogue.NOTEBOOKS:
+        print(f"{nb.file:45s} Sect. {nb.section:12s} {nb.figures}  [{nb.runtime}]")
+    return 0
+
+
+def _cmd_reproduce(args):
+    from anguilla import reproduce
+
+    if args.jobs < 1:
+        print(f"error: --jobs = {args.jobs} must be >= 1", file=sys.stderr)
+        return 2
+    if not args.cell_timeout > 0:
+        print(f"error: --cell-timeout = {args.cell_timeout} must be > 0", file=sys.stderr)
+        return 2
+    try:
+        paths = reproduce.resolve(args.notebooks)
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    output = args.output or reproduce.DEFAULT_OUTPUT
+    outcomes = reproduce.reproduce(
+        [p.name for p in paths], output_dir=output, cell_timeout=args.cell_timeout, jobs=args.jobs
+    )
+    failed = [o for o in outcomes if not o.ok]
+    for o in failed:
+        print(f"error: {o.message}\n       (executed copy: {o.output})", file=sys.stderr)
+    print(f"{len(outcomes) - len(failed)} of {len(outcomes)} notebooks ran; "
+          f"executed copies and figures are in {output}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+def _cmd_test(extra):
+    command = [sys.executable, "-m", "pytest"] + list(extra)
+    return subprocess.call(command, cwd=_bootstrap.ROOT)
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = _parser()
+    args, extra = parser.parse_known_args(argv)
+    if args.command != "test" and extra:
+        parser.error(f"unrecognised arguments: {' '.join(extra)}")
+    if args.command in ("reproduce", "test") and not args.no_venv:
+        _bootstrap.reexec_in_venv(argv)  # returns only when already in the right environment
+    if args.command == "reproduce":
+        return _cmd_reproduce(args)
+    if args.command == "test":
+        return _cmd_test(extra)
+    if args.command == "list":
+        return _cmd_list()
+    parser.print_help()
+    return 0

@@ -1,0 +1,123 @@
+"""Execute the collection's notebooks with papermill: ``python -m anguilla reproduce``.
+
+Each notebook runs in its own worker process (and its own kernel), with a per-cell timeout.
+Executed copies and their figures go to an output folder (``build/reproduce`` by default,
+ignored by git); the committed notebooks are never written. A failure is reported with the
+notebook's name, the failing cell and the error, and the command exits non-zero.
+"""
+from __future__ import annotations
+
+import concurrent.futures
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from anguilla import catalogue
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOK_DIR = ROOT / "notebooks"
+DEFAULT_OUTPUT = ROOT / "build" / "reproduce"
+
+
+@dataclass
+class Outcome:
+    notebook: str
+    ok: bool
+    seconds: float
+    output: str
+    message: str = ""
+
+
+def _failed_cell(output_path):
+    """Index and first source line of the cell papermill marked failed or running, if any."""
+    try:
+        import nbformat
+
+        nb = nbformat.read(output_path, as_version=4)
+    except Exception:  # the output may not exist if the kernel never started
+        return None
+    for index, cell in enumerate(nb.cells):
+        status = cell.get("metadata", {}).get("papermill", {}).get("status")
+        if status in ("failed", "running"):
+            first = cell.source.strip().splitlines()[0] if cell.source.strip() else ""
+            return index, first
+    return None
+
+
+def run_notebook(source, output, parameters=None, cell_timeout=600, kernel="python3"):
+    """Execute one notebook with papermill; return an :class:`Outcome` (never raises).
+
+    Runs in the notebook's own folder so relative paths (``../data``) work.
+    """
+    import papermill
+
+    source, output = Path(source), Path(output)
+    start = time.perf_counter()
+    try:
+        papermill.execute_notebook(
+            str(source),
+            str(output),
+            parameters=dict(parameters or {}),
+            kernel_name=kernel,
+            execution_timeout=cell_timeout,
+            progress_bar=False,
+            log_output=False,
+            cwd=str(source.parent),
+        )
+    except Exception as error:  # report every kind of failure the same way
+        where = _failed_cell(output)
+        cell = f"cell {where[0]} ('{where[1][:60]}')" if where else "an unknown cell"
+        detail = getattr(error, "ename", type(error).__name__)
+        evalue = getattr(error, "evalue", str(error).strip().splitlines()[-1:] or [""])
+        if isinstance(evalue, list):
+            evalue = evalue[0] if evalue else ""
+        message = f"{source.name} failed in {cell}: {detail}: {evalue}"
+        return Outcome(source.name, False, time.perf_counter() - start, str(output), message)
+    return Outcome(source.name, True, time.perf_counter() - start, str(output))
+
+
+def resolve(names):
+    """Map user-given notebook names (file name, stem or path) to paths in notebooks/."""
+    known = catalogue.files()
+    if not names:
+        return [NOTEBOOK_DIR / f for f in known]
+    paths = []
+    for name in names:
+        base = Path(name).name
+        candidates = [f for f in known if f == base or Path(f).stem == base or f.startswith(base)]
+        if len(candidates) != 1:
+            raise ValueError(
+                f"notebook {name!r} is {'ambiguous' if candidates else 'unknown'}; "
+                f"choose from: {', '.join(known)}"
+            )
+        paths.append(NOTEBOOK_DIR / candidates[0])
+    return paths
+
+
+def reproduce(names=(), output_dir=DEFAULT_OUTPUT, cell_timeout=600, jobs=1, stream=sys.stderr):
+    """Run the notebooks ``names`` (all by default); return the list of outcomes."""
+    from tqdm.auto import tqdm
+
+    paths = resolve(names)
+    output_dir = Path(output_dir).resolve()
+    figures = output_dir / "figures"
+    output_dir.mkdir(parents=True, exist_ok=True)
+    outcomes = []
+    with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = [
+            pool.submit(
+                run_notebook, p, output_dir / p.name, {"figure_dir": str(figures)}, cell_timeout
+            )
+            for p in paths
+        ]
+        bar = tqdm(total=len(futures), desc="notebooks", unit="nb", file=stream, disable=None)
+        for future in concurrent.futures.as_completed(futures):
+            outcome = future.result()
+            outcomes.append(outcome)
+            bar.update()
+            status = "ok" if outcome.ok else "FAILED"
+            bar.write(f"  {status:6s} {outcome.notebook}  ({outcome.seconds:.0f} s)", file=stream)
+        bar.close()
+    order = {p.name: i for i, p in enumerate(paths)}
+    return sorted(outcomes, key=lambda o: order[o.notebook])

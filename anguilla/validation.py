@@ -1,0 +1,92 @@
+"""Checks of user input, done once at the boundary of the library.
+
+Every public function validates its arguments with these helpers, so that bad input from
+Python, from the command line or from a papermill parameter gives a ``ValueError`` naming the
+parameter, its value and the allowed range -- never a NaN or a traceback from deep in numpy.
+"""
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+__all__ = ["real", "integer", "choice", "real_array", "boolean"]
+
+
+def _fmt_range(low, high, low_open, high_open):
+    lo = "(" if low_open else "["
+    hi = ")" if high_open else "]"
+    low_s = "-inf" if low is None else repr(low)
+    high_s = "inf" if high is None else repr(high)
+    return f"{lo}{low_s}, {high_s}{hi}"
+
+
+def _check_bounds(name, value, low, high, low_open, high_open, what):
+    bad_low = low is not None and (value < low or (low_open and value == low))
+    bad_high = high is not None and (value > high or (high_open and value == high))
+    if bad_low or bad_high:
+        raise ValueError(
+            f"{name} = {what} is out of range: allowed {_fmt_range(low, high, low_open, high_open)}"
+        )
+
+
+def real(name, value, low=None, high=None, *, low_open=False, high_open=False) -> float:
+    """Return ``value`` as a finite float in the given range or raise ``ValueError``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} = {value!r} must be a real number")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} = {value!r} must be finite")
+    _check_bounds(name, value, low, high, low_open, high_open, repr(value))
+    return value
+
+
+def integer(name, value, low=None, high=None) -> int:
+    """Return ``value`` as an int in ``[low, high]`` or raise ``ValueError``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        if isinstance(value, numbers.Real) and float(value).is_integer():
+            value = int(value)  # 40.0 from a YAML file is fine
+        else:
+            raise ValueError(f"{name} = {value!r} must be an integer")
+    value = int(value)
+    _check_bounds(name, value, low, high, False, False, repr(value))
+    return value
+
+
+def boolean(name, value) -> bool:
+    """Return ``value`` as a bool; accept only real booleans (not 'yes' or 0)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"{name} = {value!r} must be True or False")
+
+
+def choice(name, value, allowed):
+    """Return ``value`` if it is one of ``allowed`` or raise ``ValueError`` listing them."""
+    if value not in allowed:
+        raise ValueError(f"{name} = {value!r} is not one of {', '.join(map(repr, allowed))}")
+    return value
+
+
+def real_array(name, value, low=None, high=None, *, low_open=False, high_open=False) -> np.ndarray:
+    """Return ``value`` as a float array, all finite and in range, or raise ``ValueError``.
+
+    The message names the first offending element.
+    """
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} must be a real number or an array of them") from None
+    bad = ~np.isfinite(arr)
+    if low is not None:
+        bad |= (arr < low) | ((arr == low) if low_open else False)
+    if high is not None:
+        bad |= (arr > high) | ((arr == high) if high_open else False)
+    if np.any(bad):
+        first = float(arr[bad].flat[0])
+        where = "" if arr.ndim == 0 else f" (element {tuple(int(i) for i in np.argwhere(bad)[0])})"
+        raise ValueError(
+            f"{name} = {first!r}{where} is not allowed: values must be finite and in "
+            f"{_fmt_range(low, high, low_open, high_open)}"
+        )
+    return arr
