@@ -10,6 +10,7 @@ Modules, one per concept of the paper:
 - :mod:`anguilla.style` -- the one matplotlib style of the collection
 - :mod:`anguilla.validation` -- checks of user input with clear errors
 - :mod:`anguilla.catalogue` -- the notebooks of the collection
+- :mod:`anguilla.paper` -- numbers typed in from the paper (data/paper/), with provenance
 
 Submodules are imported on first use, so that ``python3 -m anguilla`` can check the Python
 version and set up its environment before numpy is needed. (Keep this file free of syntax
@@ -19,7 +20,8 @@ import importlib
 
 __version__ = "0.1.0"
 
-_SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue")
+_SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
+               "paper")
 
 
 def __getattr__(name):

@@ -8,6 +8,8 @@ Sub-commands:
     Run the whole test suite (unit tests and nbval regression of every notebook).
 ``list``
     The notebooks, with paper sections, figures and run times.
+``refresh [NOTEBOOK ...]``
+    (Maintainers) re-execute notebooks in place so stored outputs and figures are current.
 
 Run from a source checkout, ``reproduce`` and ``test`` first set up the local virtual
 environment ``.venv`` from ``environment.txt`` (once) and run inside it; ``--no-venv`` uses
@@ -59,6 +61,18 @@ def _parser():
                       help="use the current Python environment instead of the checkout's .venv")
 
     sub.add_parser("list", help="list the notebooks with their paper sections and figures")
+
+    ref = sub.add_parser(
+        "refresh",
+        help="(maintainers) re-execute notebooks in place, updating stored outputs and figures",
+        description="Re-execute committed notebooks in place with the python3 kernel, so that "
+        "their stored outputs (nbval's reference) and notebooks/figures/ are current. Run "
+        "after editing a notebook or the library code it calls, then commit the result.",
+    )
+    ref.add_argument("notebooks", nargs="*", metavar="NOTEBOOK")
+    ref.add_argument("--cell-timeout", type=float, default=600.0, metavar="SECONDS")
+    ref.add_argument("--no-venv", action="store_true",
+                     help="use the current Python environment instead of the checkout's .venv")
     return parser
 
 
@@ -107,7 +121,7 @@ def main(argv=None):
     args, extra = parser.parse_known_args(argv)
     if args.command != "test" and extra:
         parser.error(f"unrecognised arguments: {' '.join(extra)}")
-    if args.command in ("reproduce", "test") and not args.no_venv:
+    if args.command in ("reproduce", "test", "refresh") and not args.no_venv:
         _bootstrap.reexec_in_venv(argv)  # returns only when already in the right environment
     if args.command == "reproduce":
         return _cmd_reproduce(args)
@@ -115,5 +129,11 @@ def main(argv=None):
         return _cmd_test(extra)
     if args.command == "list":
         return _cmd_list()
+    if args.command == "refresh":
+        from anguilla import reproduce
+
+        for path in reproduce.refresh(args.notebooks, cell_timeout=args.cell_timeout):
+            print(f"refreshed {path.name}", file=sys.stderr)
+        return 0
     parser.print_help()
     return 0

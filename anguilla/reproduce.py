@@ -121,3 +121,30 @@ def reproduce(names=(), output_dir=DEFAULT_OUTPUT, cell_timeout=600, jobs=1, str
         bar.close()
     order = {p.name: i for i, p in enumerate(paths)}
     return sorted(outcomes, key=lambda o: order[o.notebook])
+
+
+def refresh(names=(), cell_timeout=600):
+    """Re-execute committed notebooks *in place* (for maintainers, after editing one).
+
+    The stored outputs are nbval's reference, and the figures the notebook saves into
+    ``notebooks/figures/`` are the committed ones, so both are brought up to date. Uses
+    nbclient directly with the ``python3`` kernel and no timing metadata, so that the files
+    carry no timestamps. Raises on the first failing cell.
+    """
+    import nbformat
+    from nbclient import NotebookClient
+
+    done = []
+    for path in resolve(names):
+        nb = nbformat.read(path, as_version=4)
+        client = NotebookClient(nb, timeout=cell_timeout, kernel_name="python3",
+                                record_timing=False,
+                                resources={"metadata": {"path": str(path.parent)}})
+        client.execute()
+        nb.metadata["kernelspec"] = {"display_name": "Python 3 (ipykernel)",
+                                     "language": "python", "name": "python3"}
+        for cell in nb.cells:
+            cell.metadata.pop("execution", None)
+        nbformat.write(nb, path)
+        done.append(path)
+    return done
