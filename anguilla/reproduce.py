@@ -30,18 +30,28 @@ class Outcome:
 
 
 def _failed_cell(output_path):
-    """Index and first source line of the cell papermill marked failed or running, if any."""
+    """Index (from 0, in the source notebook) and first line of the cell that failed, if any.
+
+    Papermill marks the cell it was running as "failed" (or leaves it "running" on a timeout)
+    and inserts cells of its own (the injected parameters, an error banner), which are skipped
+    in the count so that the index is that of the committed notebook.
+    """
     try:
         import nbformat
 
         nb = nbformat.read(output_path, as_version=4)
     except Exception:  # the output may not exist if the kernel never started
         return None
-    for index, cell in enumerate(nb.cells):
+    inserted = {"injected-parameters", "papermill-error-cell-tag"}
+    index = 0
+    for cell in nb.cells:
+        if inserted & set(cell.get("metadata", {}).get("tags", [])):
+            continue
         status = cell.get("metadata", {}).get("papermill", {}).get("status")
         if status in ("failed", "running"):
             first = cell.source.strip().splitlines()[0] if cell.source.strip() else ""
             return index, first
+        index += 1
     return None
 
 

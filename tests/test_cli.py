@@ -1,0 +1,112 @@
+"""The command line: ``python -m anguilla`` and the set-up it does."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+from nbformat.v4 import new_code_cell, new_notebook
+
+import anguilla
+from anguilla import _bootstrap, reproduce
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _run(*args, python=sys.executable):
+    return subprocess.run([python, "-m", "anguilla", *args], cwd=ROOT, capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_version_and_help():
+    out = _run("--version")
+    assert out.returncode == 0 and out.stdout.strip() == f"anguilla {anguilla.__version__}"
+    out = _run("--help")
+    assert out.returncode == 0
+    for command in ("reproduce", "test", "list"):
+        assert command in out.stdout
+    out = _run("reproduce", "--help")
+    assert "--cell-timeout" in out.stdout and "--output" in out.stdout
+
+
+def test_list_names_every_notebook():
+    out = _run("list")
+    assert out.returncode == 0
+    for nb in anguilla.catalogue.NOTEBOOKS:
+        assert nb.file in out.stdout
+
+
+def test_unknown_notebook_is_a_clear_error():
+    out = _run("reproduce", "--no-venv", "9.9-nothing")
+    assert out.returncode == 2
+    assert "notebook '9.9-nothing' is unknown; choose from: 2.2-taylor" in out.stderr
+
+
+def test_bad_option_values_are_clear_errors():
+    out = _run("reproduce", "--no-venv", "--jobs", "0")
+    assert out.returncode == 2 and "--jobs = 0 must be >= 1" in out.stderr
+
+
+def _old_python():
+    """A working Python 3.6-3.9 on this machine, if any (pyenv shims may exist but not run)."""
+    candidates = [shutil.which(f"python3.{minor}") for minor in (9, 8, 7, 6)]
+    candidates += sorted(str(p) for p in Path.home().glob(".pyenv/versions/3.[6-9].*/bin/python"))
+    for python in filter(None, candidates):
+        try:
+            out = subprocess.run([python, "-c", "import sys; print(sys.version_info[1])"],
+                                 capture_output=True, text=True, timeout=30)
+        except OSError:
+            continue
+        if out.returncode == 0 and out.stdout.strip() in {"6", "7", "8", "9"}:
+            return python
+    return None
+
+
+OLD_PYTHON = _old_python()
+
+
+@pytest.mark.skipif(OLD_PYTHON is None, reason="no Python 3.6-3.9 on this machine")
+def test_too_old_python_gets_a_message_not_a_traceback():
+    out = _run("test", python=OLD_PYTHON)
+    assert out.returncode == 2
+    assert "anguilla needs Python >= 3.10, but this is Python 3." in out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_ci_runs_exactly_the_readme_test_command():
+    ci = (ROOT / ".ci" / "run").read_text()
+    readme = (ROOT / "README.md").read_text()
+    assert "python3 -m anguilla test" in readme and "exec python3 -m anguilla test" in ci
+    assert "python3 -m anguilla reproduce" in readme
+
+
+def test_environment_is_pinned_exactly():
+    lines = [l.strip() for l in (ROOT / "environment.txt").read_text().splitlines()
+             if l.strip() and not l.startswith("#")]
+    assert lines and all("==" in l for l in lines)
+    names = {l.split("==")[0].lower() for l in lines}
+    for needed in ("numpy", "scipy", "mpmath", "matplotlib", "jupyterlab", "papermill", "nbval",
+                   "ipykernel", "pytest", "tqdm"):
+        assert needed in names
+    # Binder reads requirements.txt, which must defer to the same pins
+    assert "-r environment.txt" in (ROOT / "requirements.txt").read_text()
+
+
+def test_bootstrap_stamp_tracks_environment_files():
+    # the stamp is a hash of environment.txt + pyproject.toml + Python version: a change in
+    # either triggers a reinstall; the same files do not
+    assert _bootstrap._environment_hash() == _bootstrap._environment_hash()
+    assert len(_bootstrap._environment_hash()) == 64
+
+
+def test_failed_notebook_reports_name_cell_and_error(tmp_path):
+    nb = new_notebook()
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nb.cells = [new_code_cell("x = 1"), new_code_cell("raise ValueError('broken on purpose')")]
+    source = tmp_path / "broken.ipynb"
+    nbformat.write(nb, source)
+    outcome = reproduce.run_notebook(source, tmp_path / "out.ipynb", {}, cell_timeout=60)
+    assert not outcome.ok
+    assert outcome.message.startswith("broken.ipynb failed in cell 1")
+    assert "ValueError: broken on purpose" in outcome.message

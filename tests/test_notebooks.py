@@ -1,0 +1,114 @@
+"""The notebooks: papermill runs with non-default parameters, bad parameters, coverage.
+
+(nbval regression of the stored outputs runs separately: ``pytest`` collects ``notebooks/``
+with ``--nbval``, see pyproject.toml.)
+"""
+import re
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from anguilla import catalogue, reproduce
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = ROOT / "notebooks"
+
+# Small, non-default parameters for each notebook, and a string that its outputs must then
+# contain (proof that the parameters were used, not only injected).
+QUICK = {
+    "2.2-taylor-swimming-diagrams.ipynb": (
+        {"P_values": [3000, 30], "n_points": 60, "n_least_work": 5, "body_length_cm": 30.0},
+        ["   3000 |", "     30 |", "R2 = 8000"],
+    ),
+    "2.3-cnoidal-waves-melnikov.ipynb": (
+        {"wave_moduli": [0.5], "melnikov_moduli": [0.2, 0.95], "dps": 30, "n_points": 50},
+        ["k =  0.5: period 4K", "  0.2 |", " 0.95 |"],
+    ),
+}
+
+
+def _text_outputs(nb):
+    out = []
+    for cell in nb.cells:
+        for o in cell.get("outputs", []):
+            if o.get("output_type") == "stream":
+                out.append(o["text"])
+            elif "data" in o and "text/plain" in o["data"]:
+                out.append(o["data"]["text/plain"])
+    return "\n".join(out)
+
+
+def test_every_notebook_has_quick_parameters():
+    assert sorted(QUICK) == sorted(catalogue.files())
+
+
+@pytest.mark.parametrize("name", sorted(QUICK))
+def test_notebook_runs_under_papermill_with_other_parameters(name, tmp_path):
+    params, expected = QUICK[name]
+    params = dict(params, figure_dir=str(tmp_path / "figures"))
+    outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name, params, cell_timeout=300)
+    assert outcome.ok, outcome.message
+    nb = nbformat.read(tmp_path / name, as_version=4)
+    injected = [c for c in nb.cells if "injected-parameters" in c.metadata.get("tags", [])]
+    assert len(injected) == 1
+    for key in params:
+        assert re.search(rf"^{key} = ", injected[0].source, re.M), key
+    text = _text_outputs(nb)
+    for fragment in expected:
+        assert fragment in text, f"{fragment!r} not in the outputs of {name}"
+    assert sorted(p.name for p in (tmp_path / "figures").glob("*.png"))  # figures written there
+    assert not any(cell.get("outputs") and any(o.get("output_type") == "error" for o in cell.outputs)
+                   for cell in nb.cells)
+
+
+def test_bad_papermill_parameter_gives_clear_error_naming_it(tmp_path):
+    name = "2.2-taylor-swimming-diagrams.ipynb"
+    outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name,
+                                     {"n_points": -5, "figure_dir": str(tmp_path)}, cell_timeout=120)
+    assert not outcome.ok
+    assert name in outcome.message and "cell" in outcome.message
+    assert "ValueError: n_points = -5 is out of range: allowed [10, 100000]" in outcome.message
+
+
+def test_notebook_conventions():
+    for path in sorted(NOTEBOOKS.glob("*.ipynb")):
+        nb = nbformat.read(path, as_version=4)
+        assert nb.metadata["kernelspec"]["name"] == "python3", path.name
+        tagged = [c for c in nb.cells if "parameters" in c.metadata.get("tags", [])]
+        assert len(tagged) == 1, f"{path.name}: exactly one cell tagged 'parameters'"
+        # plain assignments only (papermill appends its own cell after this one)
+        for line in tagged[0].source.splitlines():
+            line = line.split("#")[0].strip()
+            assert not line or re.match(r"^[A-Za-z_]\w* = .+", line), f"{path.name}: {line!r}"
+        assert "figure_dir" in tagged[0].source
+        assert nb.cells[0].cell_type == "markdown" and "papermill" in nb.cells[0].source
+        assert "Run time" in nb.cells[0].source
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        assert all(c.get("outputs") is not None and c.execution_count for c in code), \
+            f"{path.name} is not committed with outputs"
+        text = _text_outputs(nb)
+        assert "/work/" not in text and "/home/" not in text and "/tmp/" not in text
+        assert not re.search(r"0x[0-9a-f]{6,}", text), "memory address in outputs"
+        assert any("compared with the paper" in c.source.lower() for c in nb.cells
+                   if c.cell_type == "markdown"), path.name
+
+
+def test_every_notebook_is_catalogued_listed_in_readme_and_reproduced():
+    on_disk = sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
+    assert on_disk == sorted(catalogue.files())
+    assert [p.name for p in reproduce.resolve([])] == catalogue.files()
+    readme = (ROOT / "README.md").read_text()
+    table = [line for line in readme.splitlines() if line.startswith("|")]
+    for nb in catalogue.NOTEBOOKS:
+        rows = [line for line in table if nb.file in line]
+        assert len(rows) == 1, f"{nb.file} must have one row in the README's notebook table"
+        assert nb.runtime in rows[0] and f"{nb.section}" in rows[0]
+
+
+def test_committed_figures_exist_for_the_readme():
+    readme = (ROOT / "README.md").read_text()
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", readme)
+    assert images, "README shows at least one figure"
+    for image in images:
+        assert (ROOT / image).is_file(), image
