@@ -23,14 +23,14 @@ NOTEBOOKS = (
         section="2.2",
         figures="Fig. 2 (both panels); R2 = 8000 curve of Figs. 8, 11",
         title="Taylor's resistive drag and swimming diagrams",
-        runtime="15 s",
+        runtime="10 s",
     ),
     Notebook(
         file="2.3-cnoidal-waves-melnikov.ipynb",
         section="2.3, App. A",
         figures="cnoidal waves, librations, Melnikov function (eqs. 20-27, 65-67)",
         title="Cnoidal travelling waves and the Melnikov analysis",
-        runtime="20 s",
+        runtime="25 s",
     ),
 )
 

@@ -223,8 +223,8 @@ def _quarter_wave_nodes(beta):
     sqrt(sin phi) ~ sqrt(tau) at the zero crossing and, for large beta = 2 pi B/lambda, vary
     on the scale tau ~ 1/beta. So the interval is split at tau_c = min(pi/2, 1/beta):
     tau = tau_c v^2 on [0, tau_c] (removes the square root) and tau = tau_c e^u beyond
-    (resolves the 1/beta scale), each with 64-point Gauss-Legendre. Accurate to ~1e-14 for
-    beta up to ~1e4 (tested against adaptive quadrature).
+    (resolves the 1/beta scale), each with 64-point Gauss-Legendre. The averages agree with
+    adaptive quadrature to 1e-11 (relative) for beta from 1e-6 to 6e3 (tests/test_taylor.py).
 
     Returns x = beta cos(theta) = tan(phi) >= 0 at the nodes and the weights of the average,
     both of shape beta.shape + (n,).
@@ -325,8 +325,9 @@ def swimming_speed(b_over_lambda, P, frame="body"):
 
     Notes
     -----
-    Accurate to about 1e-13 (relative) for 1e-6 <= B/lambda <= 1e3; see ``tests/test_taylor.py``
-    for the independent check by adaptive quadrature of eqs. (9)-(13) in physical units.
+    The wavelength averages are accurate to 1e-11 for 2 pi B/lambda from 1e-6 to 6e3, and n
+    agrees to 1e-8 (the accuracy of the reference) with an independent solution of (9)-(13) by
+    adaptive quadrature in physical units, for B/lambda from 1e-3 to 50 (``tests/test_taylor.py``).
     """
     r = validation.real_array("b_over_lambda", b_over_lambda, 0.0)
     p = validation.real_array("P", P, 0.0, low_open=True)

@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 
 import nbformat
+import papermill
 import pytest
 
 from anguilla import catalogue, reproduce
@@ -82,6 +83,9 @@ def test_notebook_conventions():
             line = line.split("#")[0].strip()
             assert not line or re.match(r"^[A-Za-z_]\w* = .+", line), f"{path.name}: {line!r}"
         assert "figure_dir" in tagged[0].source
+        # papermill must understand every parameter (for --help-notebook and type inference)
+        names = re.findall(r"^([A-Za-z_]\w*) = ", tagged[0].source, re.M)
+        assert sorted(papermill.inspect_notebook(str(path))) == sorted(names), path.name
         assert nb.cells[0].cell_type == "markdown" and "papermill" in nb.cells[0].source
         assert "Run time" in nb.cells[0].source
         code = [c for c in nb.cells if c.cell_type == "code"]

@@ -233,3 +233,33 @@ def test_least_work_points_lie_on_their_curves_and_are_minima():
 def test_bad_input_raises_clear_errors(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+# --- the quarter-wave quadrature behind swimming_speed ------------------------------------------
+@pytest.mark.parametrize("beta", [1e-6, 1e-3, 0.1, 1.0, 2 / np.pi, 5.0, 60.0, 6e3])
+def test_wave_averages_against_adaptive_quadrature(beta):
+    av = taylor._wave_averages(np.array([beta]))
+
+    def mean(f):  # (1/2 pi) int_0^{2 pi} f(theta) d theta by QUADPACK, split at the zero crossings
+        edges = [0, np.pi / 2, np.pi, 3 * np.pi / 2, 2 * np.pi]
+        return sum(integrate.quad(f, a, b, epsabs=0, epsrel=1e-13, limit=500)[0]
+                   for a, b in zip(edges[:-1], edges[1:])) / (2 * np.pi)
+
+    def parts(theta):
+        x = beta * abs(math.cos(theta))
+        g = math.sqrt(1 + x * x)
+        return x / g, 1 / g, g
+
+    L = mean(lambda th: parts(th)[2])
+    expected = {
+        "L": L,
+        "A1": mean(lambda th: parts(th)[0] ** 3 * parts(th)[2]),
+        "A2": mean(lambda th: parts(th)[0] ** 2.5 * parts(th)[2]),
+        "A4": mean(lambda th: parts(th)[0] ** 0.5 * parts(th)[1]),
+    }
+    for name, value in expected.items():
+        assert getattr(av, name)[0] == pytest.approx(value, rel=1e-11), name
+    # D = <s^(1/2)(L - c)> is formed without cancellation; compare where the direct form is exact enough
+    if beta >= 0.1:
+        D = mean(lambda th: parts(th)[0] ** 0.5 * (L - parts(th)[1]))
+        assert av.D[0] == pytest.approx(D, rel=1e-9)
