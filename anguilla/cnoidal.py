@@ -46,6 +46,8 @@ __all__ = [
     "travelling_wave_initial_data",
     "melnikov",
     "melnikov_eq27",
+    "figure_eight_modulus",
+    "self_crossing_modulus",
     "NOME_FORMS",
     "nome_variant",
 ]
@@ -223,7 +225,8 @@ def centreline(eta, k, alpha=1.0):
 
     In closed form, with x(0) = y(0) = 0: alpha x = 2 E(am(eta), k) - eta and
     alpha y = 2 k (1 - cn(eta, k)). Over one period x advances by (8 E(k) - 4 K(k))/alpha,
-    which is positive only for k below the figure-of-eight elastica (2E = K, k ~ 0.909).
+    which is positive only for k below the figure-of-eight elastica (2E = K, k ~ 0.909); one
+    period crosses itself already for k above :func:`self_crossing_modulus` (~ 0.855).
 
     Parameters
     ----------
@@ -245,6 +248,37 @@ def centreline(eta, k, alpha=1.0):
     x = (2.0 * elliptic.ellipeinc(am, k) - eta) / alpha
     y = 2.0 * k * (1.0 - elliptic.cn(eta, k)) / alpha
     return x, y
+
+
+def figure_eight_modulus():
+    """The modulus at which one period of the elastica has zero net advance: 2 E(k) = K(k).
+
+    Above it (k ~ 0.9089) the wave's centreline moves backwards over a period (Sect. 2.3's
+    shapes, x advance (8E - 4K)/alpha < 0).
+    """
+    from scipy import optimize, special
+
+    return float(np.sqrt(optimize.brentq(lambda m: 2 * special.ellipe(m) - special.ellipk(m),
+                                         0.5, 0.99, xtol=1e-15)))
+
+
+def self_crossing_modulus():
+    """The smallest modulus at which one period of the elastica crosses itself (k ~ 0.855).
+
+    The period is symmetric about the vertical through its top (eta = 2K), so it crosses itself
+    when its first half reaches past that line. Its x is largest where cos(phi) = 0, i.e.
+    sn(eta*) = 1/(sqrt(2) k) (possible for k > 1/sqrt(2)), so the threshold solves
+    2 E(psi, k) - F(psi, k) = 4 E(k) - 2 K(k) with psi = arcsin(1/(sqrt(2) k)), eta = alpha = 1 units.
+    """
+    from scipy import optimize, special
+
+    def gap(k):
+        m = k * k
+        psi = np.arcsin(1.0 / (np.sqrt(2.0) * k))
+        return (2 * special.ellipeinc(psi, m) - special.ellipkinc(psi, m)
+                - (4 * special.ellipe(m) - 2 * special.ellipk(m)))
+
+    return float(optimize.brentq(gap, 1 / np.sqrt(2) + 1e-9, 0.95, xtol=1e-15))
 
 
 @dataclass(frozen=True)

@@ -501,7 +501,7 @@ def _n_at_fixed_speed(av, K):
     return special.expit(0.5 * (lo + hi))
 
 
-def least_work_curve(K=None, b_over_lambda_range=(1e-3, 10.0)):
+def least_work_curve(K=None, b_over_lambda_range=(1e-3, 10.0), per="length"):
     """The least-work curves of Fig. 2 (dashed): least rate of working at fixed speed.
 
     Definition. Fix the body (radius a), the fluid (rho_f, mu) and the forward speed V, and
@@ -521,22 +521,30 @@ def least_work_curve(K=None, b_over_lambda_range=(1e-3, 10.0)):
         Values of C_N^2 R_V > 0 (default: 60 values log-spaced over 1e-2 .. 1e8).
     b_over_lambda_range : (float, float)
         Search interval for the minimiser (default 1e-3 .. 10).
+    per : {"length", "wavelength"}
+        Normalise the rate of working per unit body length (default) or per wavelength
+        lambda (the per-length rate times l/lambda): the paper does not say which; the
+        notebook shows how much the choice moves the curve.
 
     Returns
     -------
     LeastWork
+        ``power`` in units of rho_f a C_N V^3, per unit body length or (``per="wavelength"``)
+        per unit length of lambda.
     """
     if K is None:
         K = np.logspace(-2, 8, 61)
     K = validation.real_array("K", K, 0.0, low_open=True)
     lo = validation.real("b_over_lambda_range[0]", b_over_lambda_range[0], 0.0, low_open=True)
     hi = validation.real("b_over_lambda_range[1]", b_over_lambda_range[1], lo, low_open=True)
+    validation.choice("per", per, ("length", "wavelength"))
 
     def cost(log_r, k):
         av = _wave_averages(np.array([2.0 * np.pi * np.exp(log_r)]))
         n = _n_at_fixed_speed(av, k)
         P = np.sqrt(k / n)
-        return float(_dimensionless_power(av, P, n)[0] / (P[0] * n[0] ** 3))
+        per_length = _dimensionless_power(av, P, n)[0] / (P[0] * n[0] ** 3)
+        return float(per_length * (av.L[0] if per == "wavelength" else 1.0))
 
     out = {name: [] for name in ("r", "n", "nb", "p1", "p2", "power")}
     grid = np.linspace(np.log(lo), np.log(hi), 41)

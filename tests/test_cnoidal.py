@@ -208,3 +208,34 @@ def test_melnikov_small_k_limit():
 def test_bad_input_raises_clear_errors(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def _self_intersects(x, y):
+    """Brute-force test: do two non-adjacent segments of the polyline cross?"""
+    p = np.stack([x, y], -1)
+    a, b = p[:-1], p[1:]
+    d = b - a
+    n = len(a)
+    i, j = np.triu_indices(n, k=2)
+    keep = ~((i == 0) & (j == n - 1))  # the closing ends of a period touch y = 0 only at ends
+    i, j = i[keep], j[keep]
+
+    def cross(u, v):
+        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+    denom = cross(d[i], d[j])
+    ok = np.abs(denom) > 1e-15
+    t = cross(a[j] - a[i], d[j])[ok] / denom[ok]
+    u = cross(a[j] - a[i], d[i])[ok] / denom[ok]
+    return bool(np.any((t > 0) & (t < 1) & (u > 0) & (u < 1)))
+
+
+def test_self_crossing_and_figure_eight_moduli():
+    k8 = cnoidal.figure_eight_modulus()
+    assert 2 * elliptic.ellipe(k8) == pytest.approx(elliptic.ellipk(k8), rel=1e-13)
+    kc = cnoidal.self_crossing_modulus()
+    assert 1 / math.sqrt(2) < kc < k8
+    for k, crosses in ((kc - 0.01, False), (kc + 0.01, True), (0.5, False), (0.95, True)):
+        eta = np.linspace(0, 4 * elliptic.ellipk(k), 401)
+        x, y = cnoidal.centreline(eta, k)
+        assert _self_intersects(x, y) == crosses, k

@@ -263,3 +263,15 @@ def test_wave_averages_against_adaptive_quadrature(beta):
     if beta >= 0.1:
         D = mean(lambda th: parts(th)[0] ** 0.5 * (L - parts(th)[1]))
         assert av.D[0] == pytest.approx(D, rel=1e-9)
+
+
+def test_small_amplitude_limit_is_not_uniform_in_P():
+    # next order: n / beta^2 = -19/180 + P beta^(1/2) C3 / (5.4 C12), C3 = <|cos|^3> = 4/(3 pi),
+    # from the P w^(3/2) <s^3 g> term; so n < 0 only where P beta^(1/2) < (19/180)/0.103 ~ 1.02
+    C3 = 4 / (3 * math.pi)
+    slope = C3 / (5.4 * C12)
+    assert slope == pytest.approx(0.103, abs=5e-4)
+    beta = 1e-8
+    for P in (10.0, 100.0):
+        n = taylor.swimming_speed(beta / (2 * np.pi), P, frame="inertial")
+        assert n / beta**2 == pytest.approx(-19 / 180 + slope * P * math.sqrt(beta), rel=1e-3)
