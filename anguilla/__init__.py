@@ -6,6 +6,8 @@ Modules, one per concept of the paper:
 - :mod:`anguilla.taylor` -- Taylor's resistive drag and swimming diagrams (Sect. 2.2, eqs. 8-15)
 - :mod:`anguilla.elliptic` -- Jacobi elliptic functions through mpmath, in the paper's modulus k
 - :mod:`anguilla.cnoidal` -- cnoidal travelling waves and the Melnikov function (Sect. 2.3, App. A)
+- :mod:`anguilla.body`, :mod:`anguilla.activation`, :mod:`anguilla.rod`, :mod:`anguilla.simulation`
+  -- the rod simulator (Sects. 3-4, App. B): ``anguilla.simulate(...)``
 - :mod:`anguilla.units` -- SI <-> the paper's units (cm, s, MPa, g/cm^3)
 - :mod:`anguilla.style` -- the one matplotlib style of the collection
 - :mod:`anguilla.validation` -- checks of user input with clear errors
@@ -21,14 +23,18 @@ import importlib
 __version__ = "0.1.0"
 
 _SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
-               "paper")
+               "paper", "body", "activation", "rod", "simulation")
+_EXPORTS = {"simulate": "simulation", "SimulationResult": "simulation",
+            "SimulationError": "simulation"}
 
 
 def __getattr__(name):
     if name in _SUBMODULES:
         return importlib.import_module("anguilla." + name)
+    if name in _EXPORTS:
+        return getattr(importlib.import_module("anguilla." + _EXPORTS[name]), name)
     raise AttributeError("module 'anguilla' has no attribute %r" % name)
 
 
 def __dir__():
-    return sorted(list(globals()) + list(_SUBMODULES))
+    return sorted(list(globals()) + list(_SUBMODULES) + list(_EXPORTS))

@@ -1,0 +1,294 @@
+"""Compiled kernels of the rod simulator (numba): the banded solve and the SBDF2 time loop.
+
+Why numba: one time step needs O(N) work on small arrays, for thousands of steps; in numpy the
+per-call overhead of ~20 array operations dominates (about 200 us per step at N = 40), while the
+compiled loop takes a few microseconds. ``python -m anguilla bench`` measures the difference.
+
+Everything here mirrors :mod:`anguilla.rod` (which is the readable reference, in numpy); the
+tests check the two against each other.
+
+The time integrator (see :func:`run`) is the second-order semi-implicit BDF scheme ("SBDF2",
+IMEX): the internal moments, linear in phi and phid with constant tridiagonal K and D, are
+implicit; inertia (mass matrix and centripetal terms), drag and constraint geometry are taken
+at the state extrapolated to the new time, q* = 2 q_n - q_{n-1}. The constraint forces enter
+as multipliers of the velocity-level constraints at q*, so each step is *one* banded linear
+solve. The first step is the first-order version (q* = q_n).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+BANDS = 5
+
+
+@njit(cache=True)
+def band_solve(band, rhs):
+    """Solve A x = rhs for the banded A stored as band[i, j - i + BANDS] (no pivoting).
+
+    No pivoting is needed for the augmented system of the rod with its unknowns ordered link by
+    link (accelerations of link i, then the forces of joint i): each force pivot is the negative
+    of an effective inverse mass and each acceleration pivot a positive effective mass, as in
+    the recursive (articulated-chain) elimination.
+    """
+    n = rhs.shape[0]
+    b = BANDS
+    for k in range(n):
+        piv = band[k, b]
+        last = min(k + b, n - 1)
+        for i in range(k + 1, last + 1):
+            l = band[i, k - i + b] / piv
+            if l != 0.0:
+                for j in range(k + 1, last + 1):
+                    band[i, j - i + b] -= l * band[k, j - k + b]
+                rhs[i] -= l * rhs[k]
+    x = rhs
+    for k in range(n - 1, -1, -1):
+        acc = x[k]
+        last = min(k + b, n - 1)
+        for j in range(k + 1, last + 1):
+            acc -= band[k, j - k + b] * x[j]
+        x[k] = acc / band[k, b]
+    return x
+
+
+@njit(cache=True)
+def assemble(band, sin_phi, cos_phi, h, mass, w_diag, w_off):
+    """Fill the banded augmented matrix (see anguilla.rod.solve_augmented) in place."""
+    n = sin_phi.shape[0]
+    b = BANDS
+    band[:, :] = 0.0
+    for i in range(n):
+        ix = 5 * i
+        iy = ix + 1
+        ip = ix + 2
+        hs = 0.5 * h * sin_phi[i]
+        hc = 0.5 * h * cos_phi[i]
+        band[ix, b] = mass[i]
+        band[iy, b] = mass[i]
+        band[ip, b] = w_diag[i]
+        if i < n - 1:
+            jf = ix + 3
+            jg = ix + 4
+            ipn = ip + 5
+            band[ip, ipn - ip + b] = w_off[i]
+            band[ipn, ip - ipn + b] = w_off[i]
+            # joint i couples link i and link i + 1
+            band[ix, jf - ix + b] = -1.0
+            band[jf, ix - jf + b] = -1.0
+            band[ix + 5, jf - (ix + 5) + b] = 1.0
+            band[jf, (ix + 5) - jf + b] = 1.0
+            band[iy, jg - iy + b] = -1.0
+            band[jg, iy - jg + b] = -1.0
+            band[iy + 5, jg - (iy + 5) + b] = 1.0
+            band[jg, (iy + 5) - jg + b] = 1.0
+            band[ip, jf - ip + b] = hs
+            band[jf, ip - jf + b] = hs
+            band[ip, jg - ip + b] = -hc
+            band[jg, ip - jg + b] = -hc
+        if i > 0:
+            jf = ix - 2  # forces of joint i - 1
+            jg = ix - 1
+            band[ip, jf - ip + b] = hs
+            band[jf, ip - jf + b] = hs
+            band[ip, jg - ip + b] = -hc
+            band[jg, ip - jg + b] = -hc
+
+
+@njit(cache=True)
+def node_velocities(h, vx1, vy1, sin_phi, cos_phi, phid, vx, vy):
+    n = sin_phi.shape[0]
+    vx[0] = vx1
+    vy[0] = vy1
+    for i in range(n - 1):
+        vx[i + 1] = vx[i] - 0.5 * h * (sin_phi[i] * phid[i] + sin_phi[i + 1] * phid[i + 1])
+        vy[i + 1] = vy[i] + 0.5 * h * (cos_phi[i] * phid[i] + cos_phi[i + 1] * phid[i + 1])
+
+
+@njit(cache=True)
+def taylor_drag(vx, vy, sin_phi, cos_phi, radius, rho_f, mu, cn, wx, wy):
+    """Taylor's drag (9)-(11) per unit length at the midpoints; W = -F_N n - F_T t."""
+    for i in range(sin_phi.shape[0]):
+        c = cos_phi[i]
+        s = sin_phi[i]
+        vn = -s * vx[i] + c * vy[i]
+        vt = c * vx[i] + s * vy[i]
+        a = radius[i]
+        avn = abs(vn)
+        fn = rho_f * a * cn * avn * vn + np.sqrt(8.0 * rho_f * a * mu * avn) * vn
+        ft = 2.7 * np.sqrt(2.0 * rho_f * a * mu * avn) * vt
+        wx[i] = fn * s - ft * c
+        wy[i] = -fn * c - ft * s
+
+
+@njit(cache=True)
+def _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vphis, hx, hy, hphi_v, hphi_q,
+               kappa, wx, wy, band, rhs, vx_nodes, vy_nodes, w_diag, w_off, out):
+    """One linear solve of the (S)BDF step for the new reduced velocities.
+
+    Solves [M + c D + c^2 K, G*^T; G*, 0] [V'; mu] = [M V_hist - c K phi_hist + c (F* - M a_c*); 0]
+    with everything geometric at the extrapolated state (angles given by sin_s, cos_s; rates
+    vphis), V_hist the midpoint velocities of the reduced history velocity (hx, hy, hphi_v) and
+    phi_hist = hphi_q. Writes the new angular rates into ``out``; returns the new (V'_x1, V'_y1).
+    """
+    n = sin_s.shape[0]
+    for i in range(n):
+        w_diag[i] = inertia[i]
+    for i in range(n - 1):
+        kd = EI[i] / h
+        dd = delta[i] / h
+        extra = c * dd + c * c * kd
+        w_diag[i] += extra
+        w_diag[i + 1] += extra
+        w_off[i] = -extra
+    assemble(band, sin_s, cos_s, h, mass, w_diag, w_off)
+    # history velocities of the midpoints, at the extrapolated geometry
+    node_velocities(h, hx, hy, sin_s, cos_s, hphi_v, vx_nodes, vy_nodes)
+    # centripetal accelerations at the extrapolated state
+    acx = 0.0
+    acy = 0.0
+    for i in range(n):
+        if i > 0:
+            w2a = vphis[i - 1] * vphis[i - 1]
+            w2b = vphis[i] * vphis[i]
+            acx -= 0.5 * h * (cos_s[i - 1] * w2a + cos_s[i] * w2b)
+            acy -= 0.5 * h * (sin_s[i - 1] * w2a + sin_s[i] * w2b)
+        rhs[5 * i] = mass[i] * vx_nodes[i] + c * (h * wx[i] - mass[i] * acx)
+        rhs[5 * i + 1] = mass[i] * vy_nodes[i] + c * (h * wy[i] - mass[i] * acy)
+        # phi rows: J phid_hist - c (K phi_hist)_i + c (kappa torques)_i
+        r = inertia[i] * hphi_v[i]
+        if i < n - 1:
+            r += c * EI[i] * ((hphi_q[i + 1] - hphi_q[i]) / h - kappa[i])
+        if i > 0:
+            r -= c * EI[i - 1] * ((hphi_q[i] - hphi_q[i - 1]) / h - kappa[i - 1])
+        rhs[5 * i + 2] = r
+        if i < n - 1:
+            rhs[5 * i + 3] = 0.0
+            rhs[5 * i + 4] = 0.0
+    sol = band_solve(band, rhs)
+    for i in range(n):
+        out[i] = sol[5 * i + 2]
+    return sol[0], sol[1]
+
+
+@njit(cache=True)
+def kappa_at(kappa, t, s_joints, grid0, grid1, period_length, wave_speed, scale, mean):
+    """kappa(s_j, t) = scale_j kappa0(s_j - u t) + mean by cubic Hermite interpolation of kappa0.
+
+    grid0/grid1 hold kappa0 and d kappa0/d zeta on a uniform periodic grid (from the exact
+    Fourier series), so the interpolation error is O(dzeta^4), negligible at 4096 points.
+    """
+    m = grid0.shape[0]
+    dz = period_length / m
+    for j in range(s_joints.shape[0]):
+        z = (s_joints[j] - wave_speed * t) % period_length
+        x = z / dz
+        i0 = int(x)
+        if i0 >= m:
+            i0 = m - 1
+        u = x - i0
+        i1 = (i0 + 1) % m
+        u2 = u * u
+        u3 = u2 * u
+        val = ((2 * u3 - 3 * u2 + 1) * grid0[i0] + (u3 - 2 * u2 + u) * dz * grid1[i0]
+               + (-2 * u3 + 3 * u2) * grid0[i1] + (u3 - u2) * dz * grid1[i1])
+        kappa[j] = scale[j] * val + mean
+
+
+@njit(cache=True)
+def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, sample_every,
+        q_start, v_start, q_prev, v_prev, has_prev, t0, kappa_table, s_joints, grid0, grid1,
+        period_length, wave_speed, scale, mean, t_out, q_out, v_out):
+    """March n_steps of SBDF2 from (q_start, v_start) at time t0; sample every k steps.
+
+    With ``has_prev`` the previous step's state (q_prev, v_prev) continues the BDF2 history;
+    otherwise the first step is BDF1. The preferred curvature at the joints is interpolated from
+    the kappa0 grid (grid0, grid1; see :func:`kappa_at`) if grid0 is not empty, else read from
+    kappa_table[j] at time t0 + j dt. Writes the sampled reduced states (x1, y1, phi...) into
+    q_out and v_out, the start state first; returns the number of samples written, a status
+    (0 ok, 1 non-finite state) and the last two states (for continuing).
+    """
+    n = q_start.shape[0] - 2
+    size = 5 * n - 2
+    band = np.zeros((size, 2 * BANDS + 1))
+    rhs = np.zeros(size)
+    vxn = np.zeros(n)
+    vyn = np.zeros(n)
+    wx = np.zeros(n)
+    wy = np.zeros(n)
+    vx_nodes = np.zeros(n)
+    vy_nodes = np.zeros(n)
+    w_diag = np.zeros(n)
+    w_off = np.zeros(max(n - 1, 1))
+    sin_s = np.zeros(n)
+    cos_s = np.zeros(n)
+    kappa = np.zeros(n - 1)
+    q = q_start.copy()
+    v = v_start.copy()
+    qo = q_prev.copy()
+    vo = v_prev.copy()
+    qs = np.zeros(n + 2)
+    vs = np.zeros(n + 2)
+    hv = np.zeros(n + 2)
+    hq = np.zeros(n + 2)
+    nv = np.zeros(n + 2)
+    nphid = np.zeros(n)
+    use_grid = grid0.shape[0] > 0
+    t_out[0] = t0
+    q_out[0, :] = q
+    v_out[0, :] = v
+    k = 1
+    for step in range(n_steps):
+        first = step == 0 and not has_prev
+        if first:
+            c = dt
+            for i in range(n + 2):
+                qs[i] = q[i]
+                vs[i] = v[i]
+                hv[i] = v[i]
+                hq[i] = q[i]
+        else:
+            c = 2.0 * dt / 3.0
+            for i in range(n + 2):
+                qs[i] = 2.0 * q[i] - qo[i]
+                vs[i] = 2.0 * v[i] - vo[i]
+                hv[i] = (4.0 * v[i] - vo[i]) / 3.0
+                hq[i] = (4.0 * q[i] - qo[i]) / 3.0
+        for i in range(n):
+            sin_s[i] = np.sin(qs[i + 2])
+            cos_s[i] = np.cos(qs[i + 2])
+        if fluid:
+            node_velocities(h, vs[0], vs[1], sin_s, cos_s, vs[2:], vxn, vyn)
+            taylor_drag(vxn, vyn, sin_s, cos_s, radius, rho_f, mu, cn, wx, wy)
+        if use_grid:
+            kappa_at(kappa, t0 + (step + 1) * dt, s_joints, grid0, grid1, period_length,
+                     wave_speed, scale, mean)
+        else:
+            kappa[:] = kappa_table[step + 1]
+        nvx, nvy = _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vs[2:], hv[0], hv[1],
+                              hv[2:], hq[2:], kappa, wx, wy, band, rhs, vx_nodes, vy_nodes,
+                              w_diag, w_off, nphid)
+        nv[0] = nvx
+        nv[1] = nvy
+        nv[2:] = nphid
+        ok = True
+        for i in range(n + 2):
+            # positions: BDF1 q' = q + dt v', BDF2 q' = (4 q - q_old)/3 + c v'
+            if first:
+                newq = q[i] + dt * nv[i]
+            else:
+                newq = (4.0 * q[i] - qo[i]) / 3.0 + c * nv[i]
+            qo[i] = q[i]
+            vo[i] = v[i]
+            q[i] = newq
+            v[i] = nv[i]
+            if not (np.isfinite(newq) and np.isfinite(nv[i])):
+                ok = False
+        if not ok:
+            return k, 1, q, v, qo, vo
+        if (step + 1) % sample_every == 0:
+            t_out[k] = t0 + (step + 1) * dt
+            q_out[k, :] = q
+            v_out[k, :] = v
+            k += 1
+    return k, 0, q, v, qo, vo

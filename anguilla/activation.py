@@ -1,0 +1,227 @@
+"""Preferred curvature kappa(s, t): the activation of the rod (Sects. 3.3, 4; NOTES.md).
+
+The standard activation of Sect. 4 is the curvature kappa0 of the *intrinsic sine*: the sine
+y0 = B sin(2 pi x / lambda) whose one wavelength has arc length l (lambda from eq. 14), written
+as a function of arc length zeta and so periodic in zeta with period l. It travels head -> tail
+along the body at u = f l (one body length per period; u = 40 cm/s at f = 2 Hz, l = 20 cm):
+
+    kappa(s, t) = scale(s) * kappa0(s - u t) + mean_curvature.
+
+``scale`` carries the variants of Sect. 4.3.3 (see :func:`sine_activation`). kappa0 is
+represented by its Fourier series in zeta, computed once to near machine precision, so that
+kappa and its rate d kappa / dt (needed by the energy balance) are exact and cheap to evaluate.
+
+Any callable ``kappa(s, t)`` (s an array of arc lengths in m, t a time in s, returning 1/m)
+can be used instead, e.g. the muscle-driven curvature of Sect. 3.2; wrap it in
+:class:`CallableCurvature` to give it a rate.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import special
+
+from anguilla import taylor, validation
+
+
+def _sine_theta_of_arclength(zeta, beta, lam):
+    """theta = 2 pi x / lambda at arc length zeta along y = B sin(theta) (Newton, vectorised).
+
+    zeta(theta) = (lambda / 2 pi) sqrt(1 + beta^2) E(theta | m), m = beta^2 / (1 + beta^2).
+    """
+    m = beta**2 / (1.0 + beta**2)
+    scale = lam / (2.0 * np.pi) * np.sqrt(1.0 + beta**2)
+    period = 4.0 * scale * special.ellipe(m)  # arc length of one wavelength
+    theta = 2.0 * np.pi * zeta / period  # exact for beta = 0
+    for _ in range(60):
+        f = scale * special.ellipeinc(theta, m) - zeta
+        df = lam / (2.0 * np.pi) * np.sqrt(1.0 + (beta * np.cos(theta)) ** 2)
+        step = f / df
+        theta = theta - step
+        if np.max(np.abs(step)) < 1e-15 * max(1.0, np.max(np.abs(theta))):
+            break
+    return theta
+
+
+class SineCurvature:
+    """kappa(s, t) = scale(s) kappa0(s - u t) + mean, kappa0 the curvature of the intrinsic sine.
+
+    Parameters
+    ----------
+    amplitude : float
+        B, m: the amplitude of the intrinsic sine, 0 <= B < l_w / 4.
+    length : float
+        l, m: the body length.
+    wavelengths : float
+        Number of wavelengths w per body length (default 1): the intrinsic sine has arc length
+        l_w = l / w per wavelength.
+    frequency : float
+        f, Hz (default 2): the wave speed along the body is u = f l_w.
+    mean_curvature : float
+        kappa_bar, 1/m, added everywhere (turning, Fig. 9).
+    scale : array_like or callable, optional
+        Factor multiplying kappa0 as a function of s (default 1).
+    """
+
+    def __init__(self, amplitude, length, wavelengths=1.0, frequency=2.0, mean_curvature=0.0,
+                 scale=None):
+        self.length = validation.real("length", length, 0.0, low_open=True)
+        self.wavelengths = validation.real("wavelengths", wavelengths, 0.0, 1000.0, low_open=True)
+        lw = self.length / self.wavelengths
+        self.amplitude = validation.real("amplitude", amplitude, 0.0, lw / 4.0, high_open=True)
+        self.frequency = validation.real("frequency", frequency, 0.0, low_open=True)
+        self.mean_curvature = validation.real("mean_curvature", mean_curvature)
+        self.period_length = lw
+        self.wave_speed = self.frequency * lw  #: u, m/s
+        self._scale = scale
+        self.b_over_lambda = float(taylor.b_over_lambda_from_amplitude(self.amplitude, lw))
+        self.wavelength = lw / float(taylor.arclength_ratio(self.b_over_lambda))
+        self._coeffs = self._fourier()
+
+    # kappa0 as a Fourier series in zeta ------------------------------------------------------
+    def _fourier(self):
+        beta = 2.0 * np.pi * self.b_over_lambda
+        lam = self.wavelength
+        for n in (64, 128, 256, 512, 1024, 2048, 4096):
+            zeta = np.arange(n) * self.period_length / n
+            theta = _sine_theta_of_arclength(zeta, beta, lam)
+            kappa = (-(2.0 * np.pi / lam) * beta * np.sin(theta)
+                     / (1.0 + (beta * np.cos(theta)) ** 2) ** 1.5)
+            c = np.fft.rfft(kappa) / n
+            peak = np.max(np.abs(c)) if np.any(c) else 1.0
+            if np.all(np.abs(c[-max(4, n // 16):]) < 1e-13 * peak) or n == 4096:
+                c[1:] *= 2.0
+                keep = np.flatnonzero(np.abs(c) > 1e-15 * peak)
+                kmax = int(keep.max()) + 1 if keep.size else 1
+                return c[:kmax]
+        raise AssertionError("unreachable")  # pragma: no cover
+
+    def intrinsic(self, zeta):
+        """kappa0(zeta), 1/m, the curvature of the intrinsic sine at arc length zeta (m)."""
+        k = np.arange(self._coeffs.size)
+        phase = np.exp(2j * np.pi * np.multiply.outer(np.asarray(zeta, float), k) / self.period_length)
+        return np.real(phase @ self._coeffs)
+
+    def grid(self, points=4096):
+        """kappa0 and d kappa0 / d zeta on a uniform grid of one period (from the Fourier series)."""
+        if getattr(self, "_grid", None) is None:
+            zeta = np.arange(points) * self.period_length / points
+            k = np.arange(self._coeffs.size)
+            omega = 2.0 * np.pi / self.period_length
+            phase = np.exp(1j * omega * np.multiply.outer(zeta, k))
+            self._grid = (np.real(phase @ self._coeffs), np.real(phase @ (1j * omega * k * self._coeffs)))
+        return self._grid
+
+    def scale(self, s):
+        if self._scale is None:
+            return np.ones_like(np.asarray(s, float))
+        return np.broadcast_to(self._scale(s) if callable(self._scale) else self._scale,
+                               np.shape(s)).astype(float)
+
+    def prepare(self, s):
+        """Precompute for fixed arc lengths s: returns an evaluator (kappa, kappa_t) of t."""
+        s = np.asarray(s, float)
+        k = np.arange(self._coeffs.size)
+        omega = 2.0 * np.pi / self.period_length
+        base = self.scale(s)[:, None] * np.exp(1j * omega * np.multiply.outer(s, k)) * self._coeffs
+        rate_factor = -1j * omega * k * self.wave_speed
+        mean = self.mean_curvature
+
+        def evaluate(t):
+            e = np.exp(-1j * omega * k * self.wave_speed * t)
+            kappa = np.real(base @ e) + mean
+            kappa_t = np.real(base @ (rate_factor * e))
+            return kappa, kappa_t
+
+        return evaluate
+
+    def __call__(self, s, t):
+        """kappa(s, t), 1/m."""
+        return self.prepare(s)(t)[0]
+
+    def rate(self, s, t):
+        """d kappa / dt (s, t), 1/(m s)."""
+        return self.prepare(s)(t)[1]
+
+
+class CallableCurvature:
+    """A user's kappa(s, t) (1/m), with its rate by a central difference unless ``rate`` is given.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(s, t)`` with s an array (m) and t a float (s), returning an array like s.
+    rate : callable, optional
+        ``rate(s, t)``, d kappa/dt in 1/(m s).
+    dt : float
+        Step of the central difference for the rate (s), default 1e-5.
+    """
+
+    def __init__(self, func, rate=None, dt=1e-5):
+        if not callable(func):
+            raise ValueError(f"activation = {func!r} must be callable as kappa(s, t)")
+        self.func = func
+        self._rate = rate
+        self.dt = validation.real("dt", dt, 0.0, low_open=True)
+        self.wave_speed = getattr(func, "wave_speed", None)
+        self.frequency = getattr(func, "frequency", None)
+
+    def prepare(self, s):
+        s = np.asarray(s, float)
+
+        def evaluate(t):
+            kappa = np.asarray(self.func(s, t), float)
+            if kappa.shape != s.shape or not np.all(np.isfinite(kappa)):
+                raise ValueError(f"activation kappa(s, t) at t = {t!r} returned "
+                                 f"{'non-finite values' if kappa.shape == s.shape else f'shape {kappa.shape}'}"
+                                 f"; it must return finite values of shape {s.shape}")
+            if self._rate is not None:
+                kt = np.asarray(self._rate(s, t), float)
+            else:
+                kt = (np.asarray(self.func(s, t + self.dt), float)
+                      - np.asarray(self.func(s, t - self.dt), float)) / (2 * self.dt)
+            return kappa, kt
+
+        return evaluate
+
+    def __call__(self, s, t):
+        return self.prepare(s)(t)[0]
+
+    def rate(self, s, t):
+        return self.prepare(s)(t)[1]
+
+
+def sine_activation(amplitude, body, *, variant="constant-curvature", wavelengths=1.0,
+                    frequency=2.0, mean_curvature=0.0, reference_modulus=0.7e6):
+    """The preferred curvature of Sect. 4 for a given body, with the paper's variants.
+
+    Parameters
+    ----------
+    amplitude : float
+        B, m, of the intrinsic sine (for ``"constant-activation"`` with varying E: the
+        amplitude at ``reference_modulus``, see below).
+    body : anguilla.body.Body
+    variant : {"constant-curvature", "constant-activation"}
+        ``"constant-curvature"``: kappa = kappa0 along the body and for every E.
+        ``"constant-activation"``: the activation (kappa_sin of eq. 49) is fixed, so that
+        kappa = kappa0 * (b0 / b(s)) * (E_ref / E): it grows toward a tapered tail
+        (Sect. 4.3.3) and falls as E grows (Fig. 13 left, B given at E_ref = 0.7 MPa).
+    wavelengths, frequency, mean_curvature
+        As in :class:`SineCurvature`.
+    reference_modulus : float
+        E_ref, Pa (default 0.7e6).
+    """
+    validation.choice("activation", variant, ("constant-curvature", "constant-activation"))
+    E_ref = validation.real("reference_modulus", reference_modulus, 0.0, low_open=True)
+    scale = None
+    if variant == "constant-activation":
+        # b0 = b(0) from the linear taper through the midpoints
+        s_m = body.s_nodes
+        slope = (body.b_nodes[-1] - body.b_nodes[0]) / (s_m[-1] - s_m[0])
+        b0 = float(body.b_nodes[0] - slope * s_m[0])
+        factor = E_ref / body.youngs_modulus
+
+        def scale(s, b0=b0, slope=slope, factor=factor):
+            return factor * b0 / (b0 + slope * np.asarray(s, float))
+
+    return SineCurvature(amplitude, body.length, wavelengths=wavelengths, frequency=frequency,
+                         mean_curvature=mean_curvature, scale=scale)

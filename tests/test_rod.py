@@ -1,0 +1,254 @@
+"""The rod simulator (Sect. 3, App. B, Sect. 4.2): equivalences, conservation, balance, symmetry."""
+import numpy as np
+import pytest
+
+import anguilla
+from anguilla import _kernels, activation, body as bodymod, rod, simulation, taylor
+
+
+def _drag_law(body):
+    return simulation.taylor_drag_law(body)
+
+
+def _random_state(n, rng):
+    return (rng.normal(size=n) * 0.6, rng.normal(size=n) * 4.0, rng.normal() * 0.1,
+            rng.normal() * 0.1, rng.normal(size=n - 1) * 20.0)
+
+
+@pytest.mark.parametrize("kwargs", [dict(), dict(taper=0.6), dict(taper=0.5, circular=False, height=0.013),
+                                    dict(n_links=3, damping=1e-5)])
+def test_banded_accelerations_equal_literal_appendix_b(kwargs):
+    rng = np.random.default_rng(42)
+    body = bodymod.make_body(**{"n_links": 17, **kwargs})
+    for _ in range(5):
+        phi, phid, vx1, vy1, kappa = _random_state(body.n_links, rng)
+        a = rod.accelerations(body, phi, phid, vx1, vy1, kappa, _drag_law(body))
+        b = rod.accelerations_appendix_b(body, phi, phid, vx1, vy1, kappa, _drag_law(body))
+        scale = np.max(np.abs(b[2]))
+        np.testing.assert_allclose(a[2], b[2], rtol=0, atol=1e-11 * scale)
+        assert abs(a[0] - b[0]) <= 1e-11 * max(1.0, abs(b[0])) * 1e3
+        assert abs(a[1] - b[1]) <= 1e-11 * max(1.0, abs(b[1])) * 1e3
+
+
+def test_augmented_solution_satisfies_the_equations_of_motion():
+    # (29)-(31) with the constraint forces, and the differentiated constraints (28)
+    rng = np.random.default_rng(1)
+    body = bodymod.make_body(n_links=9, taper=0.3)
+    phi, phid, vx1, vy1, kappa = _random_state(9, rng)
+    h = body.h
+    el, dm = rod.joint_moments(body, phi, phid, kappa)
+    cx, cy = rod.constraint_rhs(h, phi, phid)
+    wx, wy = rng.normal(size=9), rng.normal(size=9)
+    ax, ay, aphi, f, g = rod.solve_augmented(body, phi, body.inertia, np.zeros(8), h * wx, h * wy,
+                                             rod.moment_torques(el + dm), cx, cy)
+    F = np.concatenate([[0], f, [0]])
+    G = np.concatenate([[0], g, [0]])
+    np.testing.assert_allclose(body.mass * ax, h * wx + F[1:] - F[:-1], atol=1e-12)  # (29)
+    np.testing.assert_allclose(body.mass * ay, h * wy + G[1:] - G[:-1], atol=1e-12)  # (30)
+    torque = rod.moment_torques(el + dm) + 0.5 * h * ((G[1:] + G[:-1]) * np.cos(phi)
+                                                      - (F[1:] + F[:-1]) * np.sin(phi))
+    np.testing.assert_allclose(body.inertia * aphi, torque, atol=1e-12 * np.abs(torque).max())  # (31)
+    # second derivative of (28)
+    c, s = np.cos(phi), np.sin(phi)
+    lhs = np.diff(ax) + 0.5 * h * (s[:-1] * aphi[:-1] + s[1:] * aphi[1:])
+    np.testing.assert_allclose(lhs, cx, atol=1e-12)
+
+
+def test_compiled_band_solver_matches_dense_solve():
+    rng = np.random.default_rng(3)
+    body = bodymod.make_body(n_links=12)
+    phi = rng.normal(size=12)
+    band = np.zeros((5 * 12 - 2, 11))
+    w = body.inertia * (1 + rng.uniform(size=12))
+    off = -rng.uniform(size=11) * body.inertia.mean()
+    _kernels.assemble(band, np.sin(phi), np.cos(phi), body.h, body.mass, w, off)
+    dense = np.zeros((58, 58))
+    for i in range(58):
+        for j in range(max(0, i - 5), min(58, i + 6)):
+            dense[i, j] = band[i, j - i + 5]
+    assert np.allclose(dense, dense.T)
+    rhs = rng.normal(size=58)
+    x = _kernels.band_solve(band.copy(), rhs.copy())
+    np.testing.assert_allclose(x, np.linalg.solve(dense, rhs), rtol=1e-9, atol=1e-12)
+
+
+def test_compiled_loop_equals_python_loop_with_the_same_drag():
+    # Taylor's drag as a plain callable (no .taylor attribute) takes the Python loop
+    body = bodymod.make_body(n_links=10)
+    plain = simulation.taylor_drag_law(body)
+    law = lambda *args: plain(*args)  # noqa: E731
+    a = anguilla.simulate(n_links=10, t_end=0.2)
+    b = anguilla.simulate(n_links=10, t_end=0.2, fluid=law)
+    # the same arithmetic in another order: round-off only (angles are O(1), 400 steps)
+    np.testing.assert_allclose(a.phi, b.phi, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(a.com, b.com, rtol=0, atol=1e-12)
+
+
+# --- Sect. 4.2: conservation --------------------------------------------------------------------
+def _curved_at_rest(n):
+    phi = 0.6 * np.cos(np.pi * np.arange(n) / n)
+    return {"q": np.concatenate([[0.0, 0.0], phi])}
+
+
+def test_conservation_of_energy_and_momenta_free_undamped_rod():
+    """Sect. 4.2: no fluid, no damping, straight preferred shape, curved initial shape at rest."""
+    n = 10
+    res = anguilla.simulate(n_links=n, activation=lambda s, t: np.zeros_like(s), fluid=False,
+                            damping=0.0, t_end=0.1, method="DOP853", rtol=1e-11, atol=1e-14,
+                            initial_state=_curved_at_rest(n))
+    En = res.energy_errors()
+    assert En.max() < 2e-7 and En.mean() < 1e-7  # the paper's measures (56)
+    vx, vy = res.midpoint_velocities()
+    x, y = res.midpoints()
+    L = res.angular_momentum()
+    L_scale = np.sum(np.abs(res.body.inertia * res.phid) + res.body.mass * np.abs(x * vy - vx * y), axis=1).max()
+    assert np.ptp(L) / L_scale < 2e-5
+    P = res.linear_momentum()
+    P_scale = np.sum(res.body.mass * np.hypot(vx, vy), axis=1).max()
+    assert np.abs(P).max() / P_scale < 2e-5
+    assert res.energy()[0] > 0 and np.ptp(res.energy()) / res.energy()[0] < 1e-8
+
+
+def test_sbdf2_energy_error_falls_at_second_order():
+    n = 10
+    errs = []
+    for dt in (4e-5, 2e-5):
+        res = anguilla.simulate(n_links=n, activation=lambda s, t: np.zeros_like(s), fluid=False,
+                                damping=0.0, t_end=0.05, dt=dt, output_interval=2e-4,
+                                initial_state=_curved_at_rest(n))
+        H = res.energy()
+        errs.append(abs(H[-1] - H[0]) / H[0])
+    assert errs[0] / errs[1] > 3.0  # ~ 4 for a second-order loss
+
+
+def test_straight_rod_given_a_velocity_keeps_it():
+    n = 8
+    v = np.zeros(n + 2)
+    v[:2] = (0.3, -0.1)
+    res = anguilla.simulate(n_links=n, activation=lambda s, t: np.zeros_like(s), fluid=False,
+                            t_end=0.5, initial_state={"q": np.zeros(n + 2), "v": v})
+    np.testing.assert_allclose(res.com_velocity, np.broadcast_to([0.3, -0.1], res.com_velocity.shape),
+                               atol=1e-13)
+    np.testing.assert_allclose(res.phi, 0.0, atol=1e-13)
+
+
+def test_energy_balance_with_fluid_damping_and_activation():
+    # dH/dt = R (anguilla.rod); with the accurate reference integrator the trapezoidal measure is
+    # small, and it shrinks like tau^2 while the rectangle rule of (56) shrinks like tau
+    res = anguilla.simulate(n_links=6, t_end=0.2, method="Radau", rtol=1e-10, atol=1e-13,
+                            output_interval=1e-3)
+    rect = res.energy_errors("rectangle")[50:]
+    trap = res.energy_errors("trapezoid")[50:]
+    assert trap.max() < 0.05 * rect.max()
+    assert np.median(trap) < 1e-4
+
+
+def test_constraints_hold_to_round_off():
+    res = anguilla.simulate(n_links=20, t_end=1.0)
+    x, y = res.midpoints()
+    h = res.body.h
+    c, s = np.cos(res.phi), np.sin(res.phi)
+    np.testing.assert_allclose(np.diff(x, axis=1), 0.5 * h * (c[:, :-1] + c[:, 1:]), atol=1e-15)
+    np.testing.assert_allclose(np.diff(y, axis=1), 0.5 * h * (s[:, :-1] + s[:, 1:]), atol=1e-15)
+
+
+# --- swimming --------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def base_runs():
+    return {dt: anguilla.simulate(t_end=6.0, dt=dt, output_interval=2e-3) for dt in (2e-3, 1e-3, 5e-4)}
+
+
+def test_base_case_swims_forward_toward_minus_x(base_runs):
+    res = base_runs[5e-4]
+    assert 0.3 < res.mas < 0.6
+    assert abs(abs(res.heading) - np.pi) < np.radians(20)  # head first, along -x (a few deg off)
+    pred = taylor.predict(0.025, 0.2, 0.01, 0.4)
+    assert res.mas < pred.n_body  # Sect. 4.3.2: below Taylor's curve
+
+
+def test_mas_converges_at_second_order_in_dt(base_runs):
+    m = [base_runs[dt].mas for dt in (2e-3, 1e-3, 5e-4)]
+    order = np.log2(abs(m[0] - m[1]) / abs(m[1] - m[2]))
+    assert 1.7 < order < 2.3
+    assert abs(m[2] - m[1]) / 3 < 1e-3  # Richardson estimate of the default step's error
+
+
+def test_mas_converges_in_n_links():
+    mas = [anguilla.simulate(n_links=n, t_end=4.0).mas for n in (10, 20, 40)]
+    assert abs(mas[2] - mas[1]) < abs(mas[1] - mas[0])
+
+
+def test_zero_mean_curvature_swims_straight_and_turns_are_symmetric():
+    def turning_rate(kbar):
+        res = anguilla.simulate(n_links=20, t_end=5.0, mean_curvature=kbar)
+        k = res.samples_per_period
+        X = res.com
+        d1 = X[-1] - X[-1 - k]
+        d0 = X[-1 - k] - X[-1 - 2 * k]
+        return np.angle(complex(*d1) / complex(*d0)) / res.period  # rad/s
+
+    straight = turning_rate(0.0)
+    left, right = turning_rate(2.0), turning_rate(-2.0)
+    assert abs(straight) < 1e-3
+    assert left * right < 0 and abs(left) > 0.05
+    assert abs(left + right) < 0.02 * abs(left)
+
+
+def test_tapered_constant_activation_has_growing_curvature():
+    body = bodymod.make_body(taper=0.5)
+    ca = activation.sine_activation(0.02, body, variant="constant-activation")
+    cc = activation.sine_activation(0.02, body, variant="constant-curvature")
+    s = body.s_joints
+    ratio = ca(s, 0.123) / cc(s, 0.123)
+    np.testing.assert_allclose(ratio, 1 / (1 - 0.5 * s / 0.2), rtol=1e-12)
+
+
+def test_intrinsic_sine_curvature_integrates_to_the_sine():
+    act = activation.SineCurvature(0.03, 0.2)
+    z = np.linspace(0, 0.2, 4001)
+    k = act.intrinsic(z)
+    phi = np.concatenate([[0], np.cumsum((k[1:] + k[:-1]) / 2 * np.diff(z))])
+    # at zeta = 0 the sine crosses y = 0 with slope 2 pi B / lambda
+    phi += np.arctan(2 * np.pi * act.b_over_lambda)
+    x = np.concatenate([[0], np.cumsum((np.cos(phi[1:]) + np.cos(phi[:-1])) / 2 * np.diff(z))])
+    y = np.concatenate([[0], np.cumsum((np.sin(phi[1:]) + np.sin(phi[:-1])) / 2 * np.diff(z))])
+    assert x[-1] == pytest.approx(act.wavelength, rel=1e-6)  # one wavelength per arc length l
+    np.testing.assert_allclose(y, 0.03 * np.sin(2 * np.pi * x / act.wavelength), atol=2e-7)
+    # kappa_t = -u kappa0'(zeta) (travelling wave)
+    s = np.linspace(0, 0.2, 7)
+    eps = 1e-6
+    fd = (act(s, 0.1 + eps) - act(s, 0.1 - eps)) / (2 * eps)
+    np.testing.assert_allclose(act.rate(s, 0.1), fd, rtol=1e-6, atol=1e-6)
+
+
+# --- errors ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(n_links=1), r"n_links = 1 is out of range: allowed \[2, 100000\]"),
+    (dict(length=0.0), r"length = 0\.0 is out of range"),
+    (dict(youngs_modulus=-1.0), r"youngs_modulus = -1\.0"),
+    (dict(density=float("nan")), r"density = nan must be finite"),
+    (dict(taper=1.0), r"taper = 1\.0 is out of range: allowed \[0\.0, 1\.0\)"),
+    (dict(damping=-1e-6), r"damping = -1e-06"),
+    (dict(activation="sine"), r"activation = 'sine' is not one of"),
+    (dict(amplitude=0.06), r"amplitude = 0\.06 is out of range: allowed \[0\.0, 0\.05\)"),
+    (dict(dt=0.0), r"dt = 0\.0"),
+    (dict(output_interval=0.0012), r"must be a multiple of dt"),
+    (dict(method="euler"), r"method = 'euler'"),
+    (dict(fluid="water"), r"fluid = 'water' must be True, False or a force law"),
+    (dict(softening=True), r"softening = True is not implemented"),
+])
+def test_invalid_input_raises_before_any_work(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        anguilla.simulate(**kwargs)
+
+
+def test_divergence_raises_simulation_error_with_partial_result():
+    def exploding(x, y, vx, vy, phi, t):
+        w = np.full_like(x, np.inf if t > 0.05 else 0.0)
+        return w, w
+
+    with pytest.raises(anguilla.SimulationError, match="non-finite") as err:
+        anguilla.simulate(n_links=6, t_end=0.2, fluid=exploding)
+    partial = err.value.result
+    assert partial is not None and not partial.complete
+    assert 0.04 < partial.t[-1] < 0.06
