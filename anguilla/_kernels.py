@@ -12,32 +12,33 @@ IMEX): the internal moments, linear in phi and phid with constant tridiagonal K 
 implicit; inertia (mass matrix and centripetal terms), drag and constraint geometry are taken
 at the state extrapolated to the new time, q* = 2 q_n - q_{n-1}. The constraint forces enter
 as multipliers of the velocity-level constraints at q*, so each step is *one* banded linear
-solve. The first step is the first-order version (q* = q_n).
+solve. The first step is the first-order version (q* = q_n). The banded system is the
+augmented one of anguilla.rod with the translational unknowns eliminated (see assemble):
+3N - 2 unknowns and 3 bands instead of 5N - 2 and 5.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-BANDS = 5
+BANDS = 3  # sub- and super-diagonals of the reduced system (see assemble)
 
 
 @njit(cache=True)
 def band_solve(band, rhs):
     """Solve A x = rhs for the banded A stored as band[i, j - i + BANDS] (no pivoting).
 
-    No pivoting is needed for the augmented system of the rod with its unknowns ordered link by
-    link (accelerations of link i, then the forces of joint i): each force pivot is the negative
-    of an effective inverse mass and each acceleration pivot a positive effective mass, as in
-    the recursive (articulated-chain) elimination.
+    A is the reduced system of :func:`assemble`: symmetric and quasi-definite (positive definite
+    in the angular unknowns, negative definite in the contact forces), which has an LDL^T
+    factorisation for any ordering, so Gaussian elimination without pivoting is safe.
     """
     n = rhs.shape[0]
     b = BANDS
     for k in range(n):
-        piv = band[k, b]
+        inv = 1.0 / band[k, b]
         last = min(k + b, n - 1)
         for i in range(k + 1, last + 1):
-            l = band[i, k - i + b] / piv
+            l = band[i, k - i + b] * inv
             if l != 0.0:
                 for j in range(k + 1, last + 1):
                     band[i, j - i + b] -= l * band[k, j - k + b]
@@ -54,45 +55,71 @@ def band_solve(band, rhs):
 
 @njit(cache=True)
 def assemble(band, sin_phi, cos_phi, h, mass, w_diag, w_off):
-    """Fill the banded augmented matrix (see anguilla.rod.solve_augmented) in place."""
+    """Fill the reduced banded matrix in place (3 sub- and super-diagonals).
+
+    It is the augmented system of anguilla.rod.solve_augmented with the translational
+    accelerations eliminated, a_x,i = (r_x,i + f_i - f_{i-1}) / m_i (and the same for y):
+    unknowns (phidd_i, f_i, g_i) link by link, rows
+    (W phidd)_i + (h/2) sin(phi_i)(f_i + f_{i-1}) - (h/2) cos(phi_i)(g_i + g_{i-1}) = r_phi,i and
+    f_{i-1}/m_i - (1/m_i + 1/m_{i+1}) f_i + f_{i+1}/m_{i+1}
+      + (h/2)(sin phi_i phidd_i + sin phi_{i+1} phidd_{i+1}) = c_x,i + r_x,i/m_i - r_x,i+1/m_{i+1}
+    (and for g with -cos). See :func:`reduced_rhs` for the right-hand side.
+    """
     n = sin_phi.shape[0]
     b = BANDS
     band[:, :] = 0.0
     for i in range(n):
-        ix = 5 * i
-        iy = ix + 1
-        ip = ix + 2
+        ip = 3 * i
         hs = 0.5 * h * sin_phi[i]
         hc = 0.5 * h * cos_phi[i]
-        band[ix, b] = mass[i]
-        band[iy, b] = mass[i]
         band[ip, b] = w_diag[i]
         if i < n - 1:
-            jf = ix + 3
-            jg = ix + 4
-            ipn = ip + 5
+            jf = ip + 1
+            jg = ip + 2
+            ipn = ip + 3
             band[ip, ipn - ip + b] = w_off[i]
             band[ipn, ip - ipn + b] = w_off[i]
-            # joint i couples link i and link i + 1
-            band[ix, jf - ix + b] = -1.0
-            band[jf, ix - jf + b] = -1.0
-            band[ix + 5, jf - (ix + 5) + b] = 1.0
-            band[jf, (ix + 5) - jf + b] = 1.0
-            band[iy, jg - iy + b] = -1.0
-            band[jg, iy - jg + b] = -1.0
-            band[iy + 5, jg - (iy + 5) + b] = 1.0
-            band[jg, (iy + 5) - jg + b] = 1.0
             band[ip, jf - ip + b] = hs
             band[jf, ip - jf + b] = hs
             band[ip, jg - ip + b] = -hc
             band[jg, ip - jg + b] = -hc
-        if i > 0:
-            jf = ix - 2  # forces of joint i - 1
-            jg = ix - 1
-            band[ip, jf - ip + b] = hs
-            band[jf, ip - jf + b] = hs
-            band[ip, jg - ip + b] = -hc
-            band[jg, ip - jg + b] = -hc
+            hs1 = 0.5 * h * sin_phi[i + 1]
+            hc1 = 0.5 * h * cos_phi[i + 1]
+            band[ipn, jf - ipn + b] = hs1
+            band[jf, ipn - jf + b] = hs1
+            band[ipn, jg - ipn + b] = -hc1
+            band[jg, ipn - jg + b] = -hc1
+            inv_sum = -(1.0 / mass[i] + 1.0 / mass[i + 1])
+            band[jf, b] = inv_sum
+            band[jg, b] = inv_sum
+            if i < n - 2:
+                couple = 1.0 / mass[i + 1]
+                band[jf, jf + 3 - jf + b] = couple
+                band[jf + 3, jf - (jf + 3) + b] = couple
+                band[jg, jg + 3 - jg + b] = couple
+                band[jg + 3, jg - (jg + 3) + b] = couple
+
+
+@njit(cache=True)
+def reduced_solve(band, rhs, sin_phi, cos_phi, h, mass, w_diag, w_off, rx, ry, rphi, cx, cy):
+    """Solve the augmented system for given right-hand sides via the reduced banded form.
+
+    Returns (a_x,1, a_y,1) and writes phidd into rphi's companion ``out`` -- here rphi is
+    overwritten with phidd. rx, ry, cx, cy as in anguilla.rod.solve_augmented.
+    """
+    n = sin_phi.shape[0]
+    assemble(band, sin_phi, cos_phi, h, mass, w_diag, w_off)
+    for i in range(n):
+        rhs[3 * i] = rphi[i]
+        if i < n - 1:
+            rhs[3 * i + 1] = cx[i] + rx[i] / mass[i] - rx[i + 1] / mass[i + 1]
+            rhs[3 * i + 2] = cy[i] + ry[i] / mass[i] - ry[i + 1] / mass[i + 1]
+    sol = band_solve(band, rhs)
+    for i in range(n):
+        rphi[i] = sol[3 * i]
+    f0 = sol[1] if n > 1 else 0.0
+    g0 = sol[2] if n > 1 else 0.0
+    return (rx[0] + f0) / mass[0], (ry[0] + g0) / mass[0]
 
 
 @njit(cache=True)
@@ -123,7 +150,7 @@ def taylor_drag(vx, vy, sin_phi, cos_phi, radius, rho_f, mu, cn, wx, wy):
 
 @njit(cache=True)
 def _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vphis, hx, hy, hphi_v, hphi_q,
-               kappa, wx, wy, band, rhs, vx_nodes, vy_nodes, w_diag, w_off, out):
+               kappa, wx, wy, band, rhs, vx_nodes, vy_nodes, w_diag, w_off, out, rx, ry, zero):
     """One linear solve of the (S)BDF step for the new reduced velocities.
 
     Solves [M + c D + c^2 K, G*^T; G*, 0] [V'; mu] = [M V_hist - c K phi_hist + c (F* - M a_c*); 0]
@@ -141,10 +168,9 @@ def _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vphis, hx, hy, hphi
         w_diag[i] += extra
         w_diag[i + 1] += extra
         w_off[i] = -extra
-    assemble(band, sin_s, cos_s, h, mass, w_diag, w_off)
     # history velocities of the midpoints, at the extrapolated geometry
     node_velocities(h, hx, hy, sin_s, cos_s, hphi_v, vx_nodes, vy_nodes)
-    # centripetal accelerations at the extrapolated state
+    # centripetal accelerations at the extrapolated state; right-hand sides of the x, y rows
     acx = 0.0
     acy = 0.0
     for i in range(n):
@@ -153,22 +179,18 @@ def _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vphis, hx, hy, hphi
             w2b = vphis[i] * vphis[i]
             acx -= 0.5 * h * (cos_s[i - 1] * w2a + cos_s[i] * w2b)
             acy -= 0.5 * h * (sin_s[i - 1] * w2a + sin_s[i] * w2b)
-        rhs[5 * i] = mass[i] * vx_nodes[i] + c * (h * wx[i] - mass[i] * acx)
-        rhs[5 * i + 1] = mass[i] * vy_nodes[i] + c * (h * wy[i] - mass[i] * acy)
+        rx[i] = mass[i] * vx_nodes[i] + c * (h * wx[i] - mass[i] * acx)
+        ry[i] = mass[i] * vy_nodes[i] + c * (h * wy[i] - mass[i] * acy)
         # phi rows: J phid_hist - c (K phi_hist)_i + c (kappa torques)_i
         r = inertia[i] * hphi_v[i]
         if i < n - 1:
             r += c * EI[i] * ((hphi_q[i + 1] - hphi_q[i]) / h - kappa[i])
         if i > 0:
             r -= c * EI[i - 1] * ((hphi_q[i] - hphi_q[i - 1]) / h - kappa[i - 1])
-        rhs[5 * i + 2] = r
-        if i < n - 1:
-            rhs[5 * i + 3] = 0.0
-            rhs[5 * i + 4] = 0.0
-    sol = band_solve(band, rhs)
-    for i in range(n):
-        out[i] = sol[5 * i + 2]
-    return sol[0], sol[1]
+        out[i] = r
+    for i in range(n - 1):
+        zero[i] = 0.0
+    return reduced_solve(band, rhs, sin_s, cos_s, h, mass, w_diag, w_off, rx, ry, out, zero, zero)
 
 
 @njit(cache=True)
@@ -209,7 +231,7 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
     (0 ok, 1 non-finite state) and the last two states (for continuing).
     """
     n = q_start.shape[0] - 2
-    size = 5 * n - 2
+    size = 3 * n - 2
     band = np.zeros((size, 2 * BANDS + 1))
     rhs = np.zeros(size)
     vxn = np.zeros(n)
@@ -223,6 +245,9 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
     sin_s = np.zeros(n)
     cos_s = np.zeros(n)
     kappa = np.zeros(n - 1)
+    rx = np.zeros(n)
+    ry = np.zeros(n)
+    zero = np.zeros(max(n - 1, 1))
     q = q_start.copy()
     v = v_start.copy()
     qo = q_prev.copy()
@@ -267,7 +292,7 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
             kappa[:] = kappa_table[step + 1]
         nvx, nvy = _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vs[2:], hv[0], hv[1],
                               hv[2:], hq[2:], kappa, wx, wy, band, rhs, vx_nodes, vy_nodes,
-                              w_diag, w_off, nphid)
+                              w_diag, w_off, nphid, rx, ry, zero)
         nv[0] = nvx
         nv[1] = nvy
         nv[2:] = nphid

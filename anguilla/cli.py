@@ -8,6 +8,10 @@ Sub-commands:
     Run the whole test suite (unit tests and nbval regression of every notebook).
 ``list``
     The notebooks, with paper sections, figures and run times.
+``simulate [OPTIONS]``
+    Simulate the rod (anguilla.simulate) and print a summary; ``--output run.npz``, ``--json``.
+``bench``
+    Time the simulator against a baseline and print a table.
 ``refresh [NOTEBOOK ...]``
     (Maintainers) re-execute notebooks in place so stored outputs and figures are current.
 
@@ -62,6 +66,40 @@ def _parser():
 
     sub.add_parser("list", help="list the notebooks with their paper sections and figures")
 
+    sim = sub.add_parser(
+        "simulate",
+        help="simulate the actuated rod (anguilla.simulate) and print a summary",
+        description="Simulate the actuated elastic rod in a fluid (Sects. 3-4). All values SI; "
+        "defaults are the paper's base case (Sect. 4.3).",
+    )
+    sim.add_argument("--amplitude", type=float, default=0.025, help="B, m (default 0.025)")
+    sim.add_argument("--length", type=float, default=0.2, help="l, m (default 0.2)")
+    sim.add_argument("--radius", type=float, default=0.01, help="b0 = a0, m (default 0.01)")
+    sim.add_argument("--n-links", type=int, default=40, help="N (default 40)")
+    sim.add_argument("--youngs-modulus", type=float, default=0.7e6, help="E, Pa (default 0.7e6)")
+    sim.add_argument("--damping-coefficient", type=float, default=1e-2,
+                     help="delta_bar, N s, in delta = 2 b^2 delta_bar (default 0.01)")
+    sim.add_argument("--taper", type=float, default=0.0, help="r in b = b0 (1 - r s/l) (default 0)")
+    sim.add_argument("--elliptic", action="store_true",
+                     help="keep the height a at its head value while b tapers (circular=False)")
+    sim.add_argument("--activation", default="constant-curvature",
+                     choices=["constant-curvature", "constant-activation"])
+    sim.add_argument("--mean-curvature", type=float, default=0.0, help="kappa_bar, 1/m (default 0)")
+    sim.add_argument("--frequency", type=float, default=2.0, help="f, Hz (default 2)")
+    sim.add_argument("--no-fluid", action="store_true", help="no body force")
+    sim.add_argument("--t-end", type=float, default=10.0, help="duration, s (default 10)")
+    sim.add_argument("--dt", type=float, default=5e-4, help="time step, s (default 5e-4)")
+    sim.add_argument("--until-converged", action="store_true",
+                     help="stop when the MAS has converged (at most --t-end)")
+    sim.add_argument("--output", metavar="FILE.npz", help="write the sampled result to an NPZ file")
+    sim.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+    ben = sub.add_parser("bench", help="time the simulator against a baseline and print a table",
+                         description="Benchmark of the rod simulator (see anguilla.bench).")
+    ben.add_argument("--quick", action="store_true", help="N = 20, 40, 80 only, 1 repeat")
+    ben.add_argument("--full-baseline", action="store_true",
+                     help="run the RK45 baseline over the whole 10 s (about 5 minutes)")
+
     ref = sub.add_parser(
         "refresh",
         help="(maintainers) re-execute notebooks in place, updating stored outputs and figures",
@@ -110,6 +148,42 @@ def _cmd_reproduce(args):
     return 1 if failed else 0
 
 
+def _cmd_simulate(args):
+    import json
+
+    import numpy as np
+
+    from anguilla import simulation
+
+    try:
+        res = simulation.simulate(
+            amplitude=args.amplitude, length=args.length, radius=args.radius, n_links=args.n_links,
+            youngs_modulus=args.youngs_modulus, damping_coefficient=args.damping_coefficient,
+            taper=args.taper, circular=not args.elliptic, activation=args.activation,
+            mean_curvature=args.mean_curvature, frequency=args.frequency, fluid=not args.no_fluid,
+            t_end=args.t_end, dt=args.dt, until_converged=args.until_converged)
+    except ValueError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    except simulation.SimulationError as error:
+        print(f"error: {error}", file=sys.stderr)
+        res = error.result
+        if res is None:
+            return 1
+    summary = {"mas": res.mas, "time_to_mas_s": res.time_to_mas, "heading_deg": float(np.degrees(res.heading)),
+               "t_end_s": float(res.t[-1]), "complete": res.complete, "parameters": res.parameters}
+    if args.json:
+        print(json.dumps(summary, indent=2, default=str))
+    else:
+        print(res.summary())
+    if args.output:
+        np.savez_compressed(args.output, t=res.t, x1=res.x1, y1=res.y1, phi=res.phi, vx1=res.vx1,
+                            vy1=res.vy1, phid=res.phid, com=res.com,
+                            summary=json.dumps(summary, default=str))
+        print(f"wrote {args.output}", file=sys.stderr)
+    return 0 if res.complete else 1
+
+
 def _cmd_test(extra):
     command = [sys.executable, "-m", "pytest"] + list(extra)
     return subprocess.call(command, cwd=_bootstrap.ROOT)
@@ -129,6 +203,16 @@ def main(argv=None):
         return _cmd_test(extra)
     if args.command == "list":
         return _cmd_list()
+    if args.command == "simulate":
+        return _cmd_simulate(args)
+    if args.command == "bench":
+        from anguilla import bench
+
+        if args.quick:
+            bench.run(sizes=(20, 40, 80), repeats=1, full_baseline=args.full_baseline)
+        else:
+            bench.run(full_baseline=args.full_baseline)
+        return 0
     if args.command == "refresh":
         from anguilla import reproduce
 

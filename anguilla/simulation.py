@@ -459,7 +459,7 @@ class _SBDF2:
     def _run_python(self, q, v, qp, vp, has_prev, t0, table, n_steps, sample_every, t_out, q_out, v_out):
         b, dt, kern = self.body, self.dt, self.k
         n = b.n_links
-        size = 5 * n - 2
+        size = 3 * n - 2
         band = np.zeros((size, 2 * kern.BANDS + 1))
         rhs = np.zeros(size)
         vxn, vyn = np.zeros(n), np.zeros(n)
@@ -481,7 +481,8 @@ class _SBDF2:
                                        np.cos(qs[2:]), vs[2:].copy(), hv[0], hv[1], hv[2:].copy(),
                                        hq[2:].copy(), table[step + 1], np.asarray(wx, float),
                                        np.asarray(wy, float), band, rhs, vxn, vyn, np.zeros(n),
-                                       np.zeros(max(n - 1, 1)), nvp)
+                                       np.zeros(max(n - 1, 1)), nvp, np.zeros(n), np.zeros(n),
+                                       np.zeros(max(n - 1, 1)))
             nv = np.concatenate([[nvx, nvy], nvp])
             nq = q + dt * nv if first else (4 * q - qp) / 3 + c * nv
             qp, vp, q, v = q, v, nq, nv

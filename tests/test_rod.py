@@ -54,22 +54,25 @@ def test_augmented_solution_satisfies_the_equations_of_motion():
     np.testing.assert_allclose(lhs, cx, atol=1e-12)
 
 
-def test_compiled_band_solver_matches_dense_solve():
+@pytest.mark.parametrize("n", [2, 3, 12])
+def test_compiled_reduced_solver_matches_the_augmented_system(n):
+    # the kernel eliminates the translational unknowns and solves a 3-band system without
+    # pivoting; it must agree with the 5-band augmented system solved by LAPACK (rod.py)
     rng = np.random.default_rng(3)
-    body = bodymod.make_body(n_links=12)
-    phi = rng.normal(size=12)
-    band = np.zeros((5 * 12 - 2, 11))
-    w = body.inertia * (1 + rng.uniform(size=12))
-    off = -rng.uniform(size=11) * body.inertia.mean()
-    _kernels.assemble(band, np.sin(phi), np.cos(phi), body.h, body.mass, w, off)
-    dense = np.zeros((58, 58))
-    for i in range(58):
-        for j in range(max(0, i - 5), min(58, i + 6)):
-            dense[i, j] = band[i, j - i + 5]
-    assert np.allclose(dense, dense.T)
-    rhs = rng.normal(size=58)
-    x = _kernels.band_solve(band.copy(), rhs.copy())
-    np.testing.assert_allclose(x, np.linalg.solve(dense, rhs), rtol=1e-9, atol=1e-12)
+    body = bodymod.make_body(n_links=n, taper=0.4)
+    phi = rng.normal(size=n)
+    w = body.inertia * (1 + rng.uniform(size=n))
+    off = -rng.uniform(size=n - 1) * body.inertia.mean() * 0.3
+    rx, ry, rphi = rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-6
+    cx, cy = rng.normal(size=n - 1), rng.normal(size=n - 1)
+    ax, ay, aphi, _, _ = rod.solve_augmented(body, phi, w, off, rx, ry, rphi, cx, cy)
+    band = np.zeros((3 * n - 2, 2 * _kernels.BANDS + 1))
+    out = rphi.copy()
+    ax1, ay1 = _kernels.reduced_solve(band, np.zeros(3 * n - 2), np.sin(phi), np.cos(phi), body.h,
+                                      body.mass, w, off, rx, ry, out, cx, cy)
+    np.testing.assert_allclose(out, aphi, rtol=1e-10, atol=1e-12 * np.abs(aphi).max())
+    assert ax1 == pytest.approx(ax[0], rel=1e-10, abs=1e-12)
+    assert ay1 == pytest.approx(ay[0], rel=1e-10, abs=1e-12)
 
 
 def test_compiled_loop_equals_python_loop_with_the_same_drag():
