@@ -263,7 +263,7 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
              softening=False, fluid=True, fluid_density=1.0e3, viscosity=1.0e-3,
              normal_coefficient=1.0, t_end=10.0, dt=5.0e-4, output_interval=1.0e-3,
              until_converged=False, mas_tolerance=1.0e-4, method="sbdf2", rtol=1e-8, atol=1e-10,
-             initial_state=None):
+             initial_state=None, prescribed_shape=None):
     """Simulate the actuated rod (Sects. 3-4, App. B); returns a :class:`SimulationResult`.
 
     Parameters (SI; defaults: the base case of Sect. 4.3)
@@ -316,6 +316,11 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         Tolerances of the scipy path.
     initial_state : dict, optional
         {"q": (x1, y1, phi_1..N), "v": rates}; default: at rest in the intrinsic shape.
+    prescribed_shape : {"sine", "sine-of-curvature", "square-wave"}, optional
+        Sect. 4.1: the shape is prescribed (amplitude B, one wave per body length, travelling at
+        u = f l) and only the translation is solved, eqs. (88)-(89); see anguilla.prescribed.
+        Elasticity, damping and activation then play no part; RK4 at the step ``dt``. Here
+        ``initial_state`` may be {"com_velocity": (vx, vy)} to start the rod moving.
 
     Raises
     ------
@@ -365,7 +370,7 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
     validation.choice("method", method, ("sbdf2",) + SCIPY_METHODS)
     rtol = validation.real("rtol", rtol, 1e-14, 1.0)
     atol = validation.real("atol", atol, 0.0, 1.0, low_open=True)
-    q0, v0 = _initial_state(body, curvature, initial_state)
+    q0, v0 = _initial_state(body, curvature, None if prescribed_shape else initial_state)
     period = 1.0 / frequency
     params = dict(amplitude=amplitude, n_links=n_links, youngs_modulus=youngs_modulus, taper=taper,
                   circular=circular, activation=activation if isinstance(activation, str) else "callable",
@@ -376,6 +381,21 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
                                 curvature, law, period, wave_speed, params, complete)
 
+    if prescribed_shape is not None:
+        from anguilla import prescribed
+
+        profile = prescribed.Profile(prescribed_shape, amplitude, length)
+        params["prescribed_shape"] = prescribed_shape
+        v0 = (0.0, 0.0)
+        if initial_state is not None:
+            v0 = validation.real_array("initial_state['com_velocity']",
+                                       initial_state.get("com_velocity", (0.0, 0.0)))
+            if v0.shape != (2,):
+                raise ValueError("initial_state['com_velocity'] must be a pair (vx, vy) in m/s")
+        t, q, v = prescribed.simulate_prescribed(body, profile, frequency * length, law, t_end, dt,
+                                                 sample_every, v0)
+        return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
+                                curvature, law, period, frequency * length, params, True)
     if method != "sbdf2":
         return _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol,
                           make_result)

@@ -1,0 +1,174 @@
+"""Rods with prescribed shapes (Sect. 4.1): only the translation is solved, eqs. (88)-(89).
+
+The tangent angle is a travelling wave of a fixed profile, phi(s, t) = Phi(s - u t), with Phi
+periodic in arc length with period l (one wave per body length) and of zero mean, so that, as
+in the paper, the symmetry of the shape makes the net torque vanish on average and the
+orientation is not solved for. Three profiles (Fig. 7, Fig. 8), each scaled so that the
+centreline's lateral half-amplitude is B:
+
+- ``"sine"``: the sine y = B sin(2 pi x / lambda) itself (Taylor's shape, eq. 12);
+- ``"sine-of-curvature"``: kappa = K sin(2 pi zeta / l), Phi = -(K l / 2 pi) cos(2 pi zeta / l);
+- ``"square-wave"``: kappa = K sign(sin(2 pi zeta / l)), Phi a triangle wave.
+
+Summing (29)-(30) over the links, (88)-(89) are the momentum balance of the whole rod,
+m dV/dt = sum h W_i, V the mass-centre velocity. We integrate it in that form (state: mass
+centre and its velocity), which needs only phi and phid, not phidd: the square wave's phidd is
+a train of impulses. The midpoint velocities are V plus the known velocities relative to the
+mass centre. Classical RK4 at a fixed step (the translation is not stiff).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import optimize
+
+from anguilla import activation, rod, validation
+
+SHAPES = ("sine", "sine-of-curvature", "square-wave")
+
+
+class Profile:
+    """Phi(zeta) and its derivative kappa(zeta) for one of :data:`SHAPES`, amplitude B (SI)."""
+
+    def __init__(self, shape, amplitude, length):
+        validation.choice("prescribed_shape", shape, SHAPES)
+        self.shape = shape
+        self.length = validation.real("length", length, 0.0, low_open=True)
+        self.amplitude = validation.real("amplitude", amplitude, 0.0, length / 4, high_open=True)
+        self.omega = 2 * np.pi / self.length
+        if shape == "sine":
+            self._sine = activation.SineCurvature(self.amplitude, self.length)
+            self.K = None
+        else:
+            self._sine = None
+            self.K = self._scale_to_amplitude()
+
+    def _raw(self, zeta, K):
+        w = self.omega
+        if self.shape == "sine-of-curvature":
+            return -(K / w) * np.cos(w * zeta), K * np.sin(w * zeta)
+        # square wave of curvature: triangle wave of slope +-K, zero mean, Phi(0) = -K l / 4
+        z = np.mod(zeta, self.length)
+        half = self.length / 2
+        phi = np.where(z < half, -K * self.length / 4 + K * z, K * self.length / 4 - K * (z - half))
+        return phi, K * np.where(z < half, 1.0, -1.0)
+
+    def _half_amplitude(self, K):
+        z = np.linspace(0, self.length, 20001)
+        phi = self._raw(z, K)[0]
+        s = np.sin(phi)
+        y = np.concatenate([[0], np.cumsum(0.5 * (s[1:] + s[:-1]) * np.diff(z))])
+        return 0.5 * (y.max() - y.min())
+
+    def _scale_to_amplitude(self):
+        if self.amplitude == 0:
+            return 0.0
+        # the largest K keeps |Phi| below pi/2 where the shape would fold over
+        K_max = (np.pi / 2) * self.omega if self.shape == "sine-of-curvature" else 2 * np.pi / self.length
+        return optimize.brentq(lambda K: self._half_amplitude(K) - self.amplitude, 1e-12, K_max * 0.999,
+                               xtol=1e-14)
+
+    def __call__(self, zeta):
+        """(Phi, dPhi/dzeta) at arc lengths zeta along the profile."""
+        zeta = np.asarray(zeta, float)
+        if self._sine is not None:
+            c = self._sine._coeffs
+            k = np.arange(c.size)
+            w = self.omega
+            e = np.exp(1j * w * np.multiply.outer(zeta, k))
+            safe = np.where(k == 0, 1, k)
+            phi = np.real(e @ np.where(k == 0, 0, c / (1j * w * safe)))
+            return phi, np.real(e @ c)
+        return self._raw(zeta, self.K)
+
+    def prepare(self, s):
+        """An evaluator of (Phi, dPhi/dzeta) at zeta = s - u t for fixed s: f(u t)."""
+        s = np.asarray(s, float)
+        if self._sine is None:
+            return lambda shift: self._raw(s - shift, self.K)
+        c = self._sine._coeffs
+        k = np.arange(c.size)
+        w = self.omega
+        base = np.exp(1j * w * np.multiply.outer(s, k))
+        safe = np.where(k == 0, 1, k)
+        cphi = base * np.where(k == 0, 0, c / (1j * w * safe))
+        ckap = base * c
+
+        def evaluate(shift):
+            e = np.exp(-1j * w * k * shift)
+            return np.real(cphi @ e), np.real(ckap @ e)
+
+        return evaluate
+
+    @property
+    def wavelength(self):
+        """lambda: the x-extent of one period of the shape, m."""
+        z = np.linspace(0, self.length, 20001)
+        c = np.cos(self(z)[0])
+        return float(np.sum(0.5 * (c[1:] + c[:-1]) * np.diff(z)))
+
+
+def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample_every,
+                        com_velocity=(0.0, 0.0)):
+    """Integrate (88)-(89) for the prescribed travelling shape; returns t, q, v arrays.
+
+    q and v are the reduced coordinates (x1, y1, phi...) and rates of Appendix B, so that the
+    result object is the same as for the free rod. The run starts with the mass centre at the
+    origin moving at ``com_velocity`` (m/s; default at rest).
+    """
+    h = body.h
+    m = body.mass
+    M = m.sum()
+    s = body.s_nodes
+
+    evaluate = profile.prepare(s)
+
+    def shape_at(t):
+        phi, dphi = evaluate(wave_speed * t)
+        return phi, -wave_speed * dphi
+
+    def relative(phi, phid):
+        # midpoint positions and velocities relative to the mass centre
+        x, y = rod.positions(h, 0.0, 0.0, phi)
+        vx, vy = rod.velocities(h, 0.0, 0.0, phi, phid)
+        return (x - x @ m / M, y - y @ m / M, vx - vx @ m / M, vy - vy @ m / M)
+
+    def accel(t, V):
+        phi, phid = shape_at(t)
+        x, y, vx, vy = relative(phi, phid)
+        if body_force is None:
+            return np.zeros(2)
+        wx, wy = body_force(x, y, vx + V[0], vy + V[1], phi, t)
+        return np.array([h * np.sum(wx), h * np.sum(wy)]) / M
+
+    n_steps = int(round(t_end / dt))
+    n_out = n_steps // sample_every + 1
+    t_out = np.zeros(n_out)
+    q_out = np.zeros((n_out, body.n_links + 2))
+    v_out = np.zeros((n_out, body.n_links + 2))
+    X = np.zeros(2)
+    V = np.array(com_velocity, dtype=float)
+
+    def store(k, t, X, V):
+        phi, phid = shape_at(t)
+        x, y, vx, vy = relative(phi, phid)
+        t_out[k] = t
+        q_out[k, :2] = X + (x[0], y[0])
+        q_out[k, 2:] = phi
+        v_out[k, :2] = V + (vx[0], vy[0])
+        v_out[k, 2:] = phid
+
+    store(0, 0.0, X, V)
+    k = 1
+    for step in range(n_steps):
+        t = step * dt
+        # classical RK4 on (X, V)
+        a1 = accel(t, V)
+        a2 = accel(t + dt / 2, V + dt / 2 * a1)
+        a3 = accel(t + dt / 2, V + dt / 2 * a2)
+        a4 = accel(t + dt, V + dt * a3)
+        X = X + dt * V + dt * dt / 6 * (a1 + a2 + a3)
+        V = V + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        if (step + 1) % sample_every == 0:
+            store(k, t + dt, X, V)
+            k += 1
+    return t_out[:k], q_out[:k], v_out[:k]
