@@ -310,3 +310,67 @@ def angular_momentum(body, x, y, phid, vx, vy):
 def linear_momentum(body, vx, vy):
     """(Mx, My) = sum m (xd, yd), eq. (34), kg m/s."""
     return np.sum(body.mass * vx, axis=-1), np.sum(body.mass * vy, axis=-1)
+
+
+# ---------------------------------------------------------------------------------------------
+# periodic ends (App. B.2)
+# ---------------------------------------------------------------------------------------------
+def accelerations_periodic(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0):
+    """(x1dd, y1dd, phidd) of a uniform rod with periodic ends (App. B.2).
+
+    Link N is joined to link 1 of the next period: phi_{N+1} = phi_1, f_0 = f_N, g_0 = g_N,
+    M_0 = M_N (joint N at s = l), and the period vector sum h (cos phi_i, sin phi_i) has zero
+    second derivative, eq. (94). Instead of solving for (f^, g^) through (91)-(95), the closing
+    constraint between link N and link 1 is one more row of the augmented system, which is then
+    cyclic rather than banded and is solved densely (this mode is a verification tool for
+    uniform rods). ``kappa`` has N entries, at the joints s = h, 2h, ..., l.
+    """
+    n = body.n_links
+    h = body.h
+    if not body.uniform:
+        raise ValueError("periodic ends need a uniform rod (taper = 0 and constant properties)")
+    m, J = body.mass[0], body.inertia[0]
+    EI = body.EI[0] if body.EI.size else body.youngs_modulus * np.pi * body.a_nodes[0] * body.b_nodes[0] ** 3 / 4
+    delta = body.delta[0] if body.delta.size else 0.0
+    c, s = np.cos(phi), np.sin(phi)
+    vx, vy = velocities(h, vx1, vy1, phi, phid)
+    if body_force is not None:
+        x, y = positions(h, 0.0, 0.0, phi)
+        wx, wy = body_force(x, y, vx, vy, phi, t)
+    else:
+        wx = wy = np.zeros(n)
+    nxt = np.roll(np.arange(n), -1)
+    prv = np.roll(np.arange(n), 1)
+    moments = EI * ((phi[nxt] - phi) / h - kappa) + delta * (phid[nxt] - phid) / h  # joints 1..N
+    torques = moments - moments[prv]
+    # unknowns: ax (0..n-1), ay (n..2n-1), aphi (2n..3n-1), f (3n..4n-1), g (4n..5n-1)
+    A = np.zeros((5 * n, 5 * n))
+    b = np.zeros(5 * n)
+    i = np.arange(n)
+    ax, ay, ap, jf, jg = i, n + i, 2 * n + i, 3 * n + i, 4 * n + i
+    A[ax, ax] = m
+    A[ax, jf] -= 1.0
+    A[ax, jf[prv]] += 1.0
+    A[ay, ay] = m
+    A[ay, jg] -= 1.0
+    A[ay, jg[prv]] += 1.0
+    A[ap, ap] = J
+    A[ap, jf] += 0.5 * h * s
+    A[ap, jf[prv]] += 0.5 * h * s
+    A[ap, jg] -= 0.5 * h * c
+    A[ap, jg[prv]] -= 0.5 * h * c
+    # constraint rows for joints i = 1..N (joint N closes the period)
+    A[jf, ax] -= 1.0
+    A[jf, ax[nxt]] += 1.0
+    A[jf, ap] += 0.5 * h * s
+    A[jf, ap[nxt]] += 0.5 * h * s[nxt]
+    A[jg, ay] -= 1.0
+    A[jg, ay[nxt]] += 1.0
+    A[jg, ap] -= 0.5 * h * c
+    A[jg, ap[nxt]] -= 0.5 * h * c[nxt]
+    w2 = phid**2
+    b[ax], b[ay], b[ap] = h * wx, h * wy, torques
+    b[jf] = -0.5 * h * (c * w2 + c[nxt] * w2[nxt])
+    b[jg] = -0.5 * h * (s * w2 + s[nxt] * w2[nxt])
+    sol = np.linalg.solve(A, b)
+    return sol[0], sol[n], sol[2 * n: 3 * n]

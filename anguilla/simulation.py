@@ -263,7 +263,7 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
              softening=False, fluid=True, fluid_density=1.0e3, viscosity=1.0e-3,
              normal_coefficient=1.0, t_end=10.0, dt=5.0e-4, output_interval=1.0e-3,
              until_converged=False, mas_tolerance=1.0e-4, method="sbdf2", rtol=1e-8, atol=1e-10,
-             initial_state=None, prescribed_shape=None):
+             initial_state=None, prescribed_shape=None, ends="free"):
     """Simulate the actuated rod (Sects. 3-4, App. B); returns a :class:`SimulationResult`.
 
     Parameters (SI; defaults: the base case of Sect. 4.3)
@@ -316,6 +316,10 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         Tolerances of the scipy path.
     initial_state : dict, optional
         {"q": (x1, y1, phi_1..N), "v": rates}; default: at rest in the intrinsic shape.
+    ends : {"free", "periodic"}
+        Free ends (33), the default, or periodic ends (App. B.2) for uniform rods; the periodic
+        rod is integrated with a scipy method (``method="DOP853"`` if "sbdf2" was given) and the
+        activation is evaluated at the N joints s = h..l.
     prescribed_shape : {"sine", "sine-of-curvature", "square-wave"}, optional
         Sect. 4.1: the shape is prescribed (amplitude B, one wave per body length, travelling at
         u = f l) and only the translation is solved, eqs. (88)-(89); see anguilla.prescribed.
@@ -396,6 +400,13 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
                                                  sample_every, v0)
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
                                 curvature, law, period, frequency * length, params, True)
+    validation.choice("ends", ends, ("free", "periodic"))
+    if ends == "periodic":
+        if taper != 0.0 or not body.uniform:
+            raise ValueError(f"ends = 'periodic' needs a uniform rod; taper = {taper!r} must be 0")
+        return _run_scipy(body, curvature, law, q0, v0, t_end, output_interval,
+                          "DOP853" if method == "sbdf2" else method, rtol, atol, make_result,
+                          periodic=True)
     if method != "sbdf2":
         return _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol,
                           make_result)
@@ -514,14 +525,17 @@ class _SBDF2:
         return k, 0, q, v, qp, vp
 
 
-def _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol, make_result):
+def _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol, make_result,
+               periodic=False):
     """Reference path: solve_ivp on y = (q, v), accelerations from the banded system."""
     n = body.n_links
-    ev = curvature.prepare(body.s_joints)
+    joints = body.h * np.arange(1, n + 1) if periodic else body.s_joints
+    ev = curvature.prepare(joints)
+    accel = rod.accelerations_periodic if periodic else rod.accelerations
 
     def rhs(t, y):
         q, v = y[: n + 2], y[n + 2:]
-        ax, ay, aphi = rod.accelerations(body, q[2:], v[2:], v[0], v[1], ev(t)[0], law, t)
+        ax, ay, aphi = accel(body, q[2:], v[2:], v[0], v[1], ev(t)[0], law, t)
         return np.concatenate([v, [ax, ay], aphi])
 
     t_eval = np.arange(0.0, t_end + 0.5 * output_interval, output_interval)

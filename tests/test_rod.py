@@ -291,3 +291,33 @@ def test_prescribed_sine_converges_to_taylor_at_second_order_in_h():
     order = np.log2(errors[0] / errors[1]), np.log2(errors[1] / errors[2])
     assert all(1.6 < o < 2.6 for o in order), (errors, order)
     assert errors[-1] < 3e-4
+
+
+# --- App. B.2: periodic ends reproduce the cnoidal travelling wave ---------------------------------
+def test_periodic_rod_reproduces_the_cnoidal_wave_at_second_order():
+    from anguilla import cnoidal, elliptic
+
+    k, l, c = 0.5, 0.2, 0.2
+    alpha = 4 * elliptic.ellipk(k) / l  # one wave per rod length, eq. (22)
+    errors = []
+    for n in (10, 20, 40):
+        body = bodymod.make_body(n_links=n, length=l)
+        st = cnoidal.travelling_wave_initial_data(body.s_nodes, k, alpha, c)  # eq. (57)
+        q = np.concatenate([[st.x[0], st.y[0]], st.phi])
+        v = np.concatenate([[st.x_t[0], st.y_t[0]], st.phi_t])
+        res = anguilla.simulate(n_links=n, length=l, ends="periodic", fluid=False, damping=0.0,
+                                activation=lambda s, t: np.zeros_like(s), t_end=0.05, rtol=1e-10,
+                                atol=1e-13, initial_state={"q": q, "v": v})
+        exact = np.array([cnoidal.tangent_angle(alpha * (body.s_nodes - c * t), k) for t in res.t])
+        errors.append(np.abs(res.phi - exact).max())
+        # the period vector is conserved (94)
+        period = body.h * np.stack([np.cos(res.phi).sum(1), np.sin(res.phi).sum(1)], -1)
+        assert np.ptp(period, axis=0).max() < 1e-9
+    order = np.log2(errors[0] / errors[1]), np.log2(errors[1] / errors[2])
+    assert all(1.7 < o < 2.6 for o in order), (errors, order)
+    assert errors[-1] < 5e-4
+
+
+def test_periodic_ends_need_a_uniform_rod():
+    with pytest.raises(ValueError, match=r"ends = 'periodic' needs a uniform rod; taper = 0\.3"):
+        anguilla.simulate(ends="periodic", taper=0.3)
