@@ -220,7 +220,7 @@ def kappa_at(kappa, t, s_joints, grid0, grid1, period_length, wave_speed, scale,
 @njit(cache=True)
 def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, sample_every,
         q_start, v_start, q_prev, v_prev, has_prev, t0, kappa_table, s_joints, grid0, grid1,
-        period_length, wave_speed, scale, mean, t_out, q_out, v_out):
+        period_length, wave_speed, scale, mean, soft, t_out, q_out, v_out):
     """March n_steps of SBDF2 from (q_start, v_start) at time t0; sample every k steps.
 
     With ``has_prev`` the previous step's state (q_prev, v_prev) continues the BDF2 history;
@@ -228,7 +228,11 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
     the kappa0 grid (grid0, grid1; see :func:`kappa_at`) if grid0 is not empty, else read from
     kappa_table[j] at time t0 + j dt. Writes the sampled reduced states (x1, y1, phi...) into
     q_out and v_out, the start state first; returns the number of samples written, a status
-    (0 ok, 1 non-finite state) and the last two states (for continuing).
+    (0 ok, 1 non-finite state, 2 softened stiffness not positive) and the last two states.
+
+    ``soft`` (one entry per joint, zero without softening) is h^2 / (4 alpha b) of the softening
+    terms (42), see anguilla.simulation: EI -> EI (1 - soft |kappa|) and kappa -> kappa / (1 -
+    soft |kappa|), which leaves the active moment EI kappa unchanged.
     """
     n = q_start.shape[0] - 2
     size = 3 * n - 2
@@ -259,6 +263,12 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
     nv = np.zeros(n + 2)
     nphid = np.zeros(n)
     use_grid = grid0.shape[0] > 0
+    softening = False
+    for j in range(soft.shape[0]):
+        if soft[j] != 0.0:
+            softening = True
+    EIs = EI.copy()
+    kap = np.zeros(n - 1)
     t_out[0] = t0
     q_out[0, :] = q
     v_out[0, :] = v
@@ -290,8 +300,18 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
                      wave_speed, scale, mean)
         else:
             kappa[:] = kappa_table[step + 1]
-        nvx, nvy = _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vs[2:], hv[0], hv[1],
-                              hv[2:], hq[2:], kappa, wx, wy, band, rhs, vx_nodes, vy_nodes,
+        if softening:
+            for j in range(n - 1):
+                factor = 1.0 - soft[j] * abs(kappa[j])
+                if factor <= 0.0:
+                    return k, 2, q, v, qo, vo
+                EIs[j] = EI[j] * factor
+                kap[j] = kappa[j] / factor
+        else:
+            for j in range(n - 1):
+                kap[j] = kappa[j]
+        nvx, nvy = _sbdf_step(h, mass, inertia, EIs, delta, c, sin_s, cos_s, vs[2:], hv[0], hv[1],
+                              hv[2:], hq[2:], kap, wx, wy, band, rhs, vx_nodes, vy_nodes,
                               w_diag, w_off, nphid, rx, ry, zero)
         nv[0] = nvx
         nv[1] = nvy

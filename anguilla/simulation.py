@@ -263,7 +263,7 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
              softening=False, fluid=True, fluid_density=1.0e3, viscosity=1.0e-3,
              normal_coefficient=1.0, t_end=10.0, dt=5.0e-4, output_interval=1.0e-3,
              until_converged=False, mas_tolerance=1.0e-4, method="sbdf2", rtol=1e-8, atol=1e-10,
-             initial_state=None, prescribed_shape=None, ends="free"):
+             initial_state=None, prescribed_shape=None, ends="free", muscle_arm=1.0):
     """Simulate the actuated rod (Sects. 3-4, App. B); returns a :class:`SimulationResult`.
 
     Parameters (SI; defaults: the base case of Sect. 4.3)
@@ -293,7 +293,15 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
     reference_modulus : float
         E_ref of the "constant-activation" variant (Pa).
     softening : bool
-        The co-activation softening terms of (42)/(59). Not implemented yet: True raises.
+        Include the co-activation softening terms of (42) (Sect. 4.3.4), in the consistent form
+        derived from (42), (43), (47) and (58) with non-overlapping left/right activity:
+        EI -> EI (1 - h^2 |kappa| / (4 alpha b)) and kappa -> kappa / (1 - h^2 |kappa| /
+        (4 alpha b)) at each joint and time, so that the active moment EI kappa is unchanged
+        (in the paper's notation E -> E - h^2 |kappa_sin| / (4 alpha b^2) with kappa_sin = E b
+        kappa, the form of (59)). Supported with method="sbdf2" and Taylor's drag or no fluid;
+        the energy diagnostics assume it off.
+    muscle_arm : float
+        alpha in (0, 1]: the muscle moment arm w = alpha b of (43), used by the softening.
     fluid : bool or callable
         True: Taylor's drag (9)-(11) at the link midpoints; False: no body force; a callable
         ``law(x, y, vx, vy, phi, t) -> (Wx, Wy)`` (N/m per link) for another force law.
@@ -338,9 +346,7 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
                              youngs_modulus=youngs_modulus,
                              damping_coefficient=damping_coefficient, damping=damping)
     validation.boolean("softening", softening)
-    if softening:
-        raise ValueError("softening = True is not implemented yet (the consistent form of "
-                         "(42)/(59) is future work); use softening=False")
+    muscle_arm = validation.real("muscle_arm", muscle_arm, 0.0, 1.0, low_open=True)
     mean_curvature = validation.real("mean_curvature", mean_curvature)
     if callable(activation):
         curvature = activation if hasattr(activation, "prepare") else act.CallableCurvature(activation)
@@ -379,7 +385,8 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
     params = dict(amplitude=amplitude, n_links=n_links, youngs_modulus=youngs_modulus, taper=taper,
                   circular=circular, activation=activation if isinstance(activation, str) else "callable",
                   mean_curvature=mean_curvature, fluid=fluid if isinstance(fluid, bool) else "callable",
-                  t_end=t_end, dt=dt, method=method, length=length, radius=radius, frequency=frequency)
+                  t_end=t_end, dt=dt, method=method, length=length, radius=radius, frequency=frequency,
+                  softening=softening)
 
     def make_result(t, q, v, complete=True):
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
@@ -401,6 +408,9 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
                                 curvature, law, period, frequency * length, params, True)
     validation.choice("ends", ends, ("free", "periodic"))
+    if softening and (method != "sbdf2" or ends != "free" or (law is not None and not hasattr(law, "taylor"))):
+        raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
+                         "Taylor's drag or no fluid")
     if ends == "periodic":
         if taper != 0.0 or not body.uniform:
             raise ValueError(f"ends = 'periodic' needs a uniform rod; taper = {taper!r} must be 0")
@@ -410,7 +420,8 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
     if method != "sbdf2":
         return _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol,
                           make_result)
-    runner = _SBDF2(body, curvature, law, dt)
+    soft = (body.h**2 / (4.0 * muscle_arm * body.b_joints)) if softening else np.zeros(n_links - 1)
+    runner = _SBDF2(body, curvature, law, dt, soft)
     chunk = t_end if not until_converged else period
     t_all, q_all, v_all = [np.array([0.0])], [q0[None]], [v0[None]]
     state = (q0, v0, q0, v0, False, 0.0)
@@ -427,6 +438,10 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         v_all.append(v[1:])
         if status != 0:
             res = make_result(np.concatenate(t_all), np.concatenate(q_all), np.concatenate(v_all), False)
+            if status == 2:
+                raise SimulationError(f"with softening the bending stiffness became <= 0 near t = "
+                                      f"{res.t[-1]:.4f} s (h^2 |kappa| / (4 alpha b) >= 1: use more "
+                                      "links or a smaller amplitude); the partial result is in .result", res)
             raise SimulationError(f"the state became non-finite near t = {res.t[-1]:.4f} s "
                                   "(try a smaller dt); the partial result is in .result", res)
         if not until_converged:
@@ -442,9 +457,10 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
 class _SBDF2:
     """The compiled SBDF2 loop for Taylor's drag or no fluid; a Python loop for other laws."""
 
-    def __init__(self, body, curvature, law, dt):
+    def __init__(self, body, curvature, law, dt, soft=None):
         from anguilla import _kernels
 
+        self.soft = np.zeros(body.n_links - 1) if soft is None else np.asarray(soft, float)
         self.k = _kernels
         self.body, self.curvature, self.law, self.dt = body, curvature, law, dt
         self.kappa = curvature.prepare(body.s_joints)
@@ -477,7 +493,8 @@ class _SBDF2:
             k, status, ql, vl, qpl, vpl = self.k.run(
                 b.h, b.mass, b.inertia, b.EI, b.delta, b.a_nodes, self.law is not None,
                 rho_f, mu, cn, self.dt, n_steps, sample_every, q, v, qp, vp, has_prev, t0, table,
-                b.s_joints, grid0, grid1, period_length, wave_speed, scale, mean, t_out, q_out, v_out)
+                b.s_joints, grid0, grid1, period_length, wave_speed, scale, mean, self.soft,
+                t_out, q_out, v_out)
         else:
             if grid0.size:  # the Python loop reads a table
                 times = t0 + self.dt * np.arange(n_steps + 1)

@@ -238,7 +238,8 @@ def test_intrinsic_sine_curvature_integrates_to_the_sine():
     (dict(output_interval=0.0012), r"must be a multiple of dt"),
     (dict(method="euler"), r"method = 'euler'"),
     (dict(fluid="water"), r"fluid = 'water' must be True, False or a force law"),
-    (dict(softening=True), r"softening = True is not implemented"),
+    (dict(softening=True, method="RK45"), r"softening = True is supported with method = 'sbdf2'"),
+    (dict(muscle_arm=0.0), r"muscle_arm = 0\.0"),
 ])
 def test_invalid_input_raises_before_any_work(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -321,3 +322,18 @@ def test_periodic_rod_reproduces_the_cnoidal_wave_at_second_order():
 def test_periodic_ends_need_a_uniform_rod():
     with pytest.raises(ValueError, match=r"ends = 'periodic' needs a uniform rod; taper = 0\.3"):
         anguilla.simulate(ends="periodic", taper=0.3)
+
+
+# --- softening (42)/(59) --------------------------------------------------------------------------
+def test_softening_effect_vanishes_with_refinement():
+    diff = []
+    for n in (10, 20):
+        a = anguilla.simulate(n_links=n, t_end=6.0)
+        b = anguilla.simulate(n_links=n, t_end=6.0, softening=True)
+        diff.append(abs(b.mas - a.mas))
+    assert diff[0] > 1e-3 and diff[1] < diff[0] / 4  # O(h^2) terms
+
+
+def test_softening_that_destroys_the_stiffness_is_a_clear_error():
+    with pytest.raises(anguilla.SimulationError, match="bending stiffness became <= 0"):
+        anguilla.simulate(n_links=3, amplitude=0.045, t_end=0.1, softening=True)
