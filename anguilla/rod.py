@@ -218,13 +218,19 @@ def accelerations(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0):
     return ax[0], ay[0], aphi
 
 
-def accelerations_appendix_b(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0):
+def accelerations_appendix_b(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0,
+                             muscle_arm=None):
     """The same accelerations by the literal dense Appendix-B formulation (73)-(89).
 
     Kept as the reference for :func:`accelerations` and as the benchmark's baseline. Note that
     eqs. (82)-(83), (86) are written here exactly as printed, with A (80) the tridiagonal
     matrix of 1/m, A+ (81) its inverse padded with a zero row and column, H (85) and G (87)
     the bidiagonal averaging matrices and W~ (84) the differences of h W / m.
+
+    With ``muscle_arm`` = alpha the joint moments come instead from the link/muscle model
+    (41)-(42) *with* its softening terms: spring constant nu from EI = 2 nu w^2 (w = alpha b),
+    muscle forces f_R - f_L = 2 nu w kappa and, for non-overlapping left/right activity (58),
+    f_R + f_L = |f_R - f_L| -- an independent route to the softened moments of the simulator.
     """
     n = body.n_links
     h = body.h
@@ -260,6 +266,13 @@ def accelerations_appendix_b(body, phi, phid, vx1, vy1, kappa, body_force=None, 
     Wx[:-1] = h * wx[:-1] / m[:-1] - h * wx[1:] / m[1:]
     Wy[:-1] = h * wy[:-1] / m[:-1] - h * wy[1:] / m[1:]
     el, dm = joint_moments(body, phi, phid, kappa)
+    if muscle_arm is not None:
+        w = muscle_arm * body.b_joints
+        nu = body.EI / (2 * w**2)
+        f_diff = 2 * nu * w * kappa  # f_R - f_L
+        f_sum = np.abs(f_diff)  # (58): active regions do not overlap
+        # (41): M = (f_L - f_R) w + [2 nu w^2 - (f_L + f_R) h^2 / 4] dphi / h + damping
+        el = -f_diff * w + (2 * nu * w**2 - f_sum * h**2 / 4) * np.diff(phi) / h
     Mtilde = moment_torques(el + dm)  # (87): (M_1, M_2 - M_1, ..., -M_{N-1})
     Gc, Gs, Hc, Hs = G(c), G(s), H(c), H(s)
     J = np.diag(body.inertia)

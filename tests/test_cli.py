@@ -110,3 +110,36 @@ def test_failed_notebook_reports_name_cell_and_error(tmp_path):
     assert not outcome.ok
     assert outcome.message.startswith("broken.ipynb failed in cell 1")
     assert "ValueError: broken on purpose" in outcome.message
+
+
+def test_simulate_command_prints_summary_and_writes_results(tmp_path):
+    import json
+
+    import numpy as np
+
+    out = _run("simulate", "--n-links", "10", "--t-end", "1.0", "--json",
+               "--output", str(tmp_path / "run.npz"))
+    assert out.returncode == 0, out.stderr
+    summary = json.loads(out.stdout)
+    assert 0 < summary["mas"] < 1 and summary["complete"] is True
+    data = np.load(tmp_path / "run.npz")
+    assert data["phi"].shape == (1001, 10) and data["com"].shape == (1001, 2)
+    out = _run("simulate", "--n-links", "10", "--t-end", "1.0")
+    assert "MAS =" in out.stdout and "N = 10" in out.stdout
+    out = _run("simulate", "--taper", "1.5")
+    assert out.returncode == 2 and "taper = 1.5 is out of range" in out.stderr
+    out = _run("simulate", "--help")
+    for option in ("--amplitude", "--n-links", "--youngs-modulus", "--taper", "--until-converged"):
+        assert option in out.stdout
+
+
+def test_bench_runs_and_prints_its_table():
+    import io
+
+    from anguilla import bench
+
+    stream = io.StringIO()
+    rows = bench.run(sizes=(10, 40), t_end=1.0, repeats=1, baseline_time=0.005, stream=stream)
+    text = stream.getvalue()
+    assert "speed-up vs baseline" in text and "first call in a fresh process" in text
+    assert [r["n_links"] for r in rows] == [10, 40] and rows[1]["speedup"] > 1

@@ -337,3 +337,46 @@ def test_softening_effect_vanishes_with_refinement():
 def test_softening_that_destroys_the_stiffness_is_a_clear_error():
     with pytest.raises(anguilla.SimulationError, match="bending stiffness became <= 0"):
         anguilla.simulate(n_links=3, amplitude=0.045, t_end=0.1, softening=True)
+
+
+def test_softened_moments_equal_the_muscle_model_route_of_eqs_41_42():
+    # the simulator replaces EI -> EI (1 - h^2|kappa|/(4 alpha b)), kappa -> kappa/(1 - ...);
+    # Appendix B with the moments of the link/muscle model (41)-(42) must give the same motion
+    import dataclasses
+
+    rng = np.random.default_rng(7)
+    body = bodymod.make_body(n_links=10, taper=0.5, circular=False, height=0.012)
+    alpha = 0.8
+    soft = body.h**2 / (4 * alpha * body.b_joints)
+    for _ in range(4):
+        phi, phid, vx1, vy1, kappa = _random_state(10, rng)
+        kappa = kappa * 0.5
+        factor = 1 - soft * np.abs(kappa)
+        assert np.all(factor > 0)
+        softened = dataclasses.replace(body, EI=body.EI * factor)
+        a = rod.accelerations(softened, phi, phid, vx1, vy1, kappa / factor, _drag_law(body))
+        b = rod.accelerations_appendix_b(body, phi, phid, vx1, vy1, kappa, _drag_law(body),
+                                         muscle_arm=alpha)
+        np.testing.assert_allclose(a[2], b[2], rtol=0, atol=1e-10 * np.abs(b[2]).max())
+
+
+def test_run_until_mas_has_converged():
+    res = anguilla.simulate(n_links=20, t_end=30.0, until_converged=True, mas_tolerance=1e-3)
+    assert res.t[-1] < 30.0
+    k = res.samples_per_period
+    vbar = res.period_speed()
+    last3 = vbar[[-1, -1 - k, -1 - 2 * k]]
+    assert np.ptp(last3) < 1e-3
+
+
+def test_shapes_in_lab_and_mass_centre_frames():
+    res = anguilla.simulate(n_links=16, t_end=1.0)
+    lab = res.shapes([0.0, 0.5, 1.0])
+    com = res.shapes([0.0, 0.5, 1.0], frame="com")
+    assert lab.shape == (3, 17, 2)
+    seg = np.linalg.norm(np.diff(lab, axis=1), axis=-1)
+    np.testing.assert_allclose(seg, res.body.h, rtol=1e-12)  # inextensible
+    mid = 0.5 * (com[:, 1:] + com[:, :-1])  # link midpoints, mass-weighted mean is the com
+    np.testing.assert_allclose(np.einsum("tnk,n->tk", mid, res.body.mass) / res.body.total_mass, 0,
+                               atol=1e-15)
+    np.testing.assert_allclose(lab[:, 0], res.head[[0, 500, 1000]], atol=1e-15)
