@@ -57,6 +57,34 @@ def baseline(n_links=40, t_end=0.5, amplitude=0.025):
     return wall, sol
 
 
+def spectrum(n_links=40, amplitude=0.025, t=0.3):
+    """Eigenvalues of the linearised right-hand side y' = (v, a(q, v)) of the base case.
+
+    The Jacobian is formed by central differences of :func:`anguilla.rod.accelerations` at the
+    state of a short run (t seconds from rest), so that the drag is linearised about a moving
+    rod. Returns the eigenvalues (1/s).
+    """
+    res = simulation.simulate(n_links=n_links, amplitude=amplitude, t_end=t)
+    body = res.body
+    law = res.body_force
+    kappa = res.curvature.prepare(body.s_joints)(res.t[-1])[0]
+    y0 = np.concatenate([[res.x1[-1], res.y1[-1]], res.phi[-1], [res.vx1[-1], res.vy1[-1]], res.phid[-1]])
+    n = n_links
+
+    def f(y):
+        q, v = y[: n + 2], y[n + 2:]
+        ax, ay, aphi = rod.accelerations(body, q[2:], v[2:], v[0], v[1], kappa, law, res.t[-1])
+        return np.concatenate([v, [ax, ay], aphi])
+
+    jac = np.empty((2 * n + 4, 2 * n + 4))
+    for j in range(2 * n + 4):
+        step = 1e-7 * max(1.0, abs(y0[j]))
+        e = np.zeros_like(y0)
+        e[j] = step
+        jac[:, j] = (f(y0 + e) - f(y0 - e)) / (2 * step)
+    return np.linalg.eigvals(jac)
+
+
 def first_call_seconds():
     code = "import anguilla; anguilla.simulate(t_end=0.01)"
     t0 = time.perf_counter()
@@ -74,6 +102,12 @@ def run(sizes=(20, 40, 80, 160, 320), t_end=10.0, repeats=3, baseline_time=0.5,
         f"(best of {repeats})")
     first = first_call_seconds()
     say(f"first call in a fresh process (import + numba cache load + 10 ms run): {first:.2f} s")
+    for n in (40, 160):
+        ev = spectrum(n_links=n)
+        say(f"spectrum of the linearised equations, N = {n}: most negative real part "
+            f"{ev.real.min():.3g} 1/s, largest |imaginary part| {np.abs(ev.imag).max():.3g} rad/s, "
+            f"largest positive real part {max(ev.real.max(), 0):.3g} 1/s  -> stiff: the internal "
+            "moments are integrated implicitly")
     wall_b, sol = baseline(t_end=t_end if full_baseline else baseline_time)
     per_s_base = wall_b / sol.t[-1]
     base_mas = float("nan")

@@ -380,3 +380,13 @@ def test_shapes_in_lab_and_mass_centre_frames():
     np.testing.assert_allclose(np.einsum("tnk,n->tk", mid, res.body.mass) / res.body.total_mass, 0,
                                atol=1e-15)
     np.testing.assert_allclose(lab[:, 0], res.head[[0, 500, 1000]], atol=1e-15)
+
+
+def test_two_wavelengths_per_body_length():
+    body = bodymod.make_body()
+    act2 = activation.sine_activation(0.012, body, wavelengths=2.0)
+    s = np.linspace(0, 0.1, 11)
+    np.testing.assert_allclose(act2(s, 0.0), act2(s + 0.1, 0.0), atol=1e-9)  # period l/2
+    assert act2.wave_speed == pytest.approx(2.0 * 0.1)  # u = f l / w
+    res = anguilla.simulate(amplitude=0.012, wavelengths=2.0, n_links=40, t_end=3.0)
+    assert 0.1 < res.mas < 1.0
