@@ -1,0 +1,187 @@
+"""Parameter sweeps: run a function over a grid, in parallel, with failures recorded.
+
+``sweep(fn, grid)`` calls ``fn(**point)`` for every point of the grid and returns a
+:class:`SweepResult`, a labelled table whose columns are the parameters and the results. It
+takes any :class:`concurrent.futures.Executor`: by default a local process pool over the
+available cores; a ``dask.distributed`` client's ``client.get_executor()`` works unchanged, so
+the same notebook runs on a cluster. A point that raises is recorded with its error and does not
+lose the rest of the sweep. Progress is shown with ``tqdm.auto`` when the output is a terminal
+(and not in notebooks run by papermill or nbval, whose stored outputs must stay clean; pass
+``progress=True`` to force it).
+
+Caching of sweep results in ``data/`` is in :mod:`anguilla.cache`.
+"""
+from __future__ import annotations
+
+import concurrent.futures
+import itertools
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from anguilla import validation
+
+__all__ = ["grid_points", "sweep", "SweepResult"]
+
+
+def grid_points(grid):
+    """The points of a grid: a dict of name -> values (cartesian product) or a list of dicts."""
+    if isinstance(grid, dict):
+        if not grid:
+            raise ValueError("grid = {} is empty: give at least one parameter with values")
+        names = list(grid)
+        values = []
+        for name in names:
+            v = grid[name]
+            v = list(v) if isinstance(v, (list, tuple, np.ndarray, range)) else [v]
+            if not v:
+                raise ValueError(f"grid[{name!r}] is empty: give at least one value")
+            values.append([x.item() if isinstance(x, np.generic) else x for x in v])
+        return [dict(zip(names, combo)) for combo in itertools.product(*values)]
+    if isinstance(grid, (list, tuple)) and all(isinstance(p, dict) for p in grid):
+        if not grid:
+            raise ValueError("grid = [] is empty")
+        return [dict(p) for p in grid]
+    raise ValueError(f"grid = {grid!r} must be a dict of name -> values or a list of dicts")
+
+
+def _call(fn, point):
+    """Run one point; never raises (errors are returned as text)."""
+    try:
+        out = fn(**point)
+    except Exception as error:  # recorded, not raised: the sweep goes on
+        return None, f"{type(error).__name__}: {error}"
+    if not isinstance(out, dict):
+        return None, f"TypeError: {getattr(fn, '__name__', fn)} returned {type(out).__name__}, not a dict"
+    return out, None
+
+
+@dataclass
+class SweepResult:
+    """A labelled table: one row per grid point, parameter and result columns, errors kept."""
+
+    parameters: list  #: names of the parameter columns
+    results: list  #: names of the result columns
+    rows: list  #: dicts with parameter and result values and an "error" entry (None if ok)
+    units: dict = field(default_factory=dict)  #: column -> unit
+    metadata: dict = field(default_factory=dict)
+
+    @property
+    def failed(self):
+        return [r for r in self.rows if r.get("error")]
+
+    @property
+    def ok(self):
+        return [r for r in self.rows if not r.get("error")]
+
+    def column(self, name):
+        """A column as a float array (NaN where a point failed or has no value)."""
+        if name not in self.parameters and name not in self.results:
+            raise KeyError(f"no column {name!r}; columns: {', '.join(self.parameters + self.results)}")
+
+        def value(r):
+            x = r.get(name)
+            return float("nan") if x is None else float(x)
+
+        return np.array([value(r) for r in self.rows])
+
+    def where(self, **fixed):
+        """The rows whose parameters equal the given values, as a new SweepResult."""
+        rows = [r for r in self.rows if all(r.get(k) == v for k, v in fixed.items())]
+        return SweepResult(self.parameters, self.results, rows, self.units, self.metadata)
+
+    def summary(self):
+        """One line: how many points ran and how many failed, with the distinct reasons."""
+        n, bad = len(self.rows), self.failed
+        text = f"{n - len(bad)} of {n} points succeeded"
+        if bad:
+            reasons = sorted({r["error"] for r in bad})
+            text += f"; {len(bad)} failed: " + "; ".join(reasons[:5])
+            if len(reasons) > 5:
+                text += f"; ... ({len(reasons) - 5} more reasons)"
+        return text
+
+    def to_dict(self):
+        def clean(x):
+            if isinstance(x, (np.floating, np.integer)):
+                x = x.item()
+            if isinstance(x, float) and not math.isfinite(x):
+                return None if math.isnan(x) else ("inf" if x > 0 else "-inf")
+            return x
+
+        return {"parameters": self.parameters, "results": self.results, "units": self.units,
+                "rows": [{k: clean(v) for k, v in r.items()} for r in self.rows]}
+
+    @classmethod
+    def from_dict(cls, d, metadata=None):
+        def restore(x):
+            return {"inf": math.inf, "-inf": -math.inf}.get(x, x) if isinstance(x, str) else x
+
+        rows = [{k: (v if k == "error" else restore(v)) for k, v in r.items()} for r in d["rows"]]
+        return cls(list(d["parameters"]), list(d["results"]), rows, dict(d.get("units", {})),
+                   dict(metadata or {}))
+
+
+def sweep(fn, grid, executor=None, *, max_workers=None, progress=None, desc="sweep", units=None):
+    """Run ``fn(**point)`` over ``grid``; return a :class:`SweepResult`.
+
+    Parameters
+    ----------
+    fn : callable
+        A picklable (module-level) function of the grid's parameters returning a dict of
+        results (numbers). Exceptions are recorded per point.
+    grid : dict or list of dict
+        ``{"amplitude": [0.01, 0.02], "n_links": [20, 40]}`` (cartesian product) or a list of
+        parameter dicts.
+    executor : concurrent.futures.Executor, optional
+        Where to run the points: default a ProcessPoolExecutor with ``max_workers`` (default:
+        the available cores); any Executor (e.g. a dask client's ``get_executor()``) is used as
+        given and not shut down.
+    progress : bool, optional
+        Show a tqdm.auto progress bar: default only when stderr is a terminal.
+    units : dict, optional
+        Units of the columns (stored with the result).
+    """
+    points = grid_points(grid)
+    if max_workers is not None:
+        max_workers = validation.integer("max_workers", max_workers, 1, 4096)
+    if progress is not None:
+        progress = validation.boolean("progress", progress)
+    from tqdm.auto import tqdm
+
+    own = executor is None
+    if own:
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+        workers = max_workers or cores or 1
+        executor = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(points)))
+    bar = tqdm(total=len(points), desc=desc, unit="pt", disable=None if progress is None else not progress)
+    outcomes = [None] * len(points)
+    try:
+        futures = {executor.submit(_call, fn, p): i for i, p in enumerate(points)}
+        for future in concurrent.futures.as_completed(futures):
+            i = futures[future]
+            try:
+                outcomes[i] = future.result()
+            except Exception as error:  # the executor itself failed for this point
+                outcomes[i] = (None, f"{type(error).__name__}: {error}")
+            bar.update()
+    finally:
+        bar.close()
+        if own:
+            executor.shutdown()
+    names = list(points[0])
+    results = []
+    rows = []
+    for p, (out, err) in zip(points, outcomes):
+        row = dict(p)
+        if out:
+            for k, v in out.items():
+                if k not in results:
+                    results.append(k)
+                row[k] = v.item() if isinstance(v, np.generic) else v
+        row["error"] = err
+        rows.append(row)
+    function = f"{getattr(fn, '__module__', '?')}:{getattr(fn, '__qualname__', repr(fn))}"
+    return SweepResult(names, results, rows, dict(units or {}), {"function": function})
