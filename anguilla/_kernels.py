@@ -337,3 +337,106 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
             v_out[k, :] = v
             k += 1
     return k, 0, q, v, qo, vo
+
+
+@njit(cache=True)
+def _hermite(grid0, grid1, dz, z):
+    m = grid0.shape[0]
+    x = z / dz
+    i0 = int(x)
+    if i0 >= m:
+        i0 = m - 1
+    u = x - i0
+    i1 = (i0 + 1) % m
+    u2 = u * u
+    u3 = u2 * u
+    return ((2 * u3 - 3 * u2 + 1) * grid0[i0] + (u3 - 2 * u2 + u) * dz * grid1[i0]
+            + (-2 * u3 + 3 * u2) * grid0[i1] + (u3 - u2) * dz * grid1[i1])
+
+
+@njit(cache=True)
+def _prescribed_accel(t, Vx, Vy, h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2,
+                      period_length, wave_speed, phi, phid, sn, cs, vx, vy, wx, wy):
+    """Mass-centre acceleration (88)-(89) of the prescribed travelling shape at time t."""
+    n = s_nodes.shape[0]
+    dz = period_length / g0.shape[0]
+    for i in range(n):
+        z = (s_nodes[i] - wave_speed * t) % period_length
+        phi[i] = _hermite(g0, g1, dz, z)
+        phid[i] = -wave_speed * _hermite(g1, g2, dz, z)
+        sn[i] = np.sin(phi[i])
+        cs[i] = np.cos(phi[i])
+    if not fluid:
+        return 0.0, 0.0
+    node_velocities(h, 0.0, 0.0, sn, cs, phid, vx, vy)
+    total = 0.0
+    mvx = 0.0
+    mvy = 0.0
+    for i in range(n):
+        total += mass[i]
+        mvx += mass[i] * vx[i]
+        mvy += mass[i] * vy[i]
+    for i in range(n):  # absolute velocities: mass centre + relative
+        vx[i] += Vx - mvx / total
+        vy[i] += Vy - mvy / total
+    taylor_drag(vx, vy, sn, cs, radius, rho_f, mu, cn, wx, wy)
+    fx = 0.0
+    fy = 0.0
+    for i in range(n):
+        fx += h * wx[i]
+        fy += h * wy[i]
+    return fx / total, fy / total
+
+
+@njit(cache=True)
+def run_prescribed(h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, period_length,
+                   wave_speed, dt, n_steps, sample_every, V0, t_out, X_out, V_out):
+    """RK4 on the mass centre (X, V) of a rod with a prescribed travelling shape (Sect. 4.1).
+
+    g0, g1, g2: Phi, Phi' and Phi'' on a uniform periodic grid of one wavelength of arc length;
+    Phi and Phi' are interpolated by cubic Hermite polynomials. Writes the samples of X and V.
+    """
+    n = s_nodes.shape[0]
+    phi = np.zeros(n)
+    phid = np.zeros(n)
+    sn = np.zeros(n)
+    cs = np.zeros(n)
+    vx = np.zeros(n)
+    vy = np.zeros(n)
+    wx = np.zeros(n)
+    wy = np.zeros(n)
+    X = 0.0
+    Y = 0.0
+    Vx = V0[0]
+    Vy = V0[1]
+    t_out[0] = 0.0
+    X_out[0, 0] = X
+    X_out[0, 1] = Y
+    V_out[0, 0] = Vx
+    V_out[0, 1] = Vy
+    k = 1
+    for step in range(n_steps):
+        t = step * dt
+        a1x, a1y = _prescribed_accel(t, Vx, Vy, h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0,
+                                     g1, g2, period_length, wave_speed, phi, phid, sn, cs, vx, vy, wx, wy)
+        a2x, a2y = _prescribed_accel(t + dt / 2, Vx + dt / 2 * a1x, Vy + dt / 2 * a1y, h, mass,
+                                     radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, period_length,
+                                     wave_speed, phi, phid, sn, cs, vx, vy, wx, wy)
+        a3x, a3y = _prescribed_accel(t + dt / 2, Vx + dt / 2 * a2x, Vy + dt / 2 * a2y, h, mass,
+                                     radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, period_length,
+                                     wave_speed, phi, phid, sn, cs, vx, vy, wx, wy)
+        a4x, a4y = _prescribed_accel(t + dt, Vx + dt * a3x, Vy + dt * a3y, h, mass, radius, rho_f,
+                                     mu, cn, fluid, s_nodes, g0, g1, g2, period_length, wave_speed,
+                                     phi, phid, sn, cs, vx, vy, wx, wy)
+        X += dt * Vx + dt * dt / 6 * (a1x + a2x + a3x)
+        Y += dt * Vy + dt * dt / 6 * (a1y + a2y + a3y)
+        Vx += dt / 6 * (a1x + 2 * a2x + 2 * a3x + a4x)
+        Vy += dt / 6 * (a1y + 2 * a2y + 2 * a3y + a4y)
+        if (step + 1) % sample_every == 0:
+            t_out[k] = t + dt
+            X_out[k, 0] = X
+            X_out[k, 1] = Y
+            V_out[k, 0] = Vx
+            V_out[k, 1] = Vy
+            k += 1
+    return k

@@ -120,6 +120,8 @@ def cached_sweep(name, fn, grid, *, recompute=False, executor=None, max_workers=
     """
     function = f"{fn.__module__}:{fn.__qualname__}"
     key = cache_key(name, grid, function)
+    here = Path(directory).resolve() if directory is not None else DATA_DIR
+    label = f"data/{name}.json" if here == DATA_DIR.resolve() else f"{name}.json (in {here.name}/)"
     if not recompute:
         try:
             found = load(name, directory)
@@ -129,13 +131,13 @@ def cached_sweep(name, fn, grid, *, recompute=False, executor=None, max_workers=
         if found is not None:
             meta, result = found
             if meta.get("key") == key:
-                report(f"cache: loaded data/{name}.json ({result.summary()})")
+                report(f"cache: loaded {label} ({result.summary()})")
                 return result
             why = "version" if meta.get("version") != __version__ else "parameters or function"
-            report(f"cache: data/{name}.json does not match ({why} changed); recomputing")
+            report(f"cache: {label} does not match ({why} changed); recomputing")
     else:
-        report(f"cache: recomputing data/{name}.json (recompute=True)")
+        report(f"cache: recomputing {label} (recompute=True)")
     result = sweepmod.sweep(fn, grid, executor, max_workers=max_workers, units=units, desc=name)
     save(name, result, grid, function, rebuild or "", directory, description)
-    report(f"cache: wrote data/{name}.json ({result.summary()})")
+    report(f"cache: wrote {label} ({result.summary()})")
     return result

@@ -32,6 +32,13 @@ NOTEBOOKS = (
         title="Cnoidal travelling waves and the Melnikov analysis",
         runtime="25 s",
     ),
+    Notebook(
+        file="4.1-prescribed-shapes.ipynb",
+        section="4.1",
+        figures="Fig. 8 (prescribed sine, sine of curvature, square wave of curvature)",
+        title="Rods with prescribed shapes",
+        runtime="5 s (cache), 1 min (recompute)",
+    ),
 )
 
 

@@ -52,6 +52,8 @@ def _parser():
                      help="per-cell execution timeout (default: 600)")
     rep.add_argument("--jobs", type=int, default=1, metavar="N",
                      help="notebooks run at once, each in its own process (default: 1)")
+    rep.add_argument("--use-cache", action="store_true",
+                     help="load cached sweeps from data/ instead of recomputing them")
     rep.add_argument("--no-venv", action="store_true",
                      help="use the current Python environment instead of the checkout's .venv")
 
@@ -138,7 +140,8 @@ def _cmd_reproduce(args):
         return 2
     output = args.output or reproduce.DEFAULT_OUTPUT
     outcomes = reproduce.reproduce(
-        [p.name for p in paths], output_dir=output, cell_timeout=args.cell_timeout, jobs=args.jobs
+        [p.name for p in paths], output_dir=output, cell_timeout=args.cell_timeout, jobs=args.jobs,
+        recompute=not args.use_cache,
     )
     failed = [o for o in outcomes if not o.ok]
     for o in failed:

@@ -24,6 +24,7 @@ from scipy import optimize
 from anguilla import activation, rod, validation
 
 SHAPES = ("sine", "sine-of-curvature", "square-wave")
+_K_MAX = {}  # (shape, length) -> K of the largest amplitude, computed once
 
 
 class Profile:
@@ -59,13 +60,30 @@ class Profile:
         y = np.concatenate([[0], np.cumsum(0.5 * (s[1:] + s[:-1]) * np.diff(z))])
         return 0.5 * (y.max() - y.min())
 
+    def _K_max(self):
+        """The K of largest lateral amplitude: B(K) grows on [0, K_max], then the shape curls."""
+        key = (self.shape, self.length)
+        if key not in _K_MAX:
+            # |Phi| reaches pi at K = pi omega (sine of curvature) or 4 pi / l (square wave)
+            top = np.pi * self.omega if self.shape == "sine-of-curvature" else 4 * np.pi / self.length
+            Ks = np.linspace(0.01, 0.99, 99) * top
+            amps = [self._half_amplitude(K) for K in Ks]
+            _K_MAX[key] = float(Ks[max(int(np.argmax(amps)), 1)])
+        return _K_MAX[key]
+
+    def max_amplitude(self):
+        """The largest lateral half-amplitude B this profile reaches, m."""
+        return self._half_amplitude(self._K_max()) if self._sine is None else self.length / 4
+
     def _scale_to_amplitude(self):
         if self.amplitude == 0:
             return 0.0
-        # the largest K keeps |Phi| below pi/2 where the shape would fold over
-        K_max = (np.pi / 2) * self.omega if self.shape == "sine-of-curvature" else 2 * np.pi / self.length
-        return optimize.brentq(lambda K: self._half_amplitude(K) - self.amplitude, 1e-12, K_max * 0.999,
-                               xtol=1e-14)
+        B_max = self.max_amplitude()
+        if self.amplitude >= B_max:
+            raise ValueError(f"amplitude = {self.amplitude!r} is out of range for the {self.shape} "
+                             f"profile: allowed [0, {B_max:.6g}) m at length {self.length!r} m")
+        return optimize.brentq(lambda K: self._half_amplitude(K) - self.amplitude, 1e-12,
+                               self._K_max(), xtol=1e-14)
 
     def __call__(self, zeta):
         """(Phi, dPhi/dzeta) at arc lengths zeta along the profile."""
@@ -99,6 +117,22 @@ class Profile:
 
         return evaluate
 
+    def grid(self, points=8192):
+        """Phi, Phi' and Phi'' on a uniform grid of one period (for the compiled integrator)."""
+        z = np.arange(points) * self.length / points
+        if self._sine is not None:
+            c = self._sine._coeffs
+            k = np.arange(c.size)
+            w = self.omega
+            e = np.exp(1j * w * np.multiply.outer(z, k))
+            safe = np.where(k == 0, 1, k)
+            return (np.real(e @ np.where(k == 0, 0, c / (1j * w * safe))), np.real(e @ c),
+                    np.real(e @ (1j * w * k * c)))
+        phi, kappa = self._raw(z, self.K)
+        if self.shape == "sine-of-curvature":
+            return phi, kappa, self.K * self.omega * np.cos(self.omega * z)
+        return phi, kappa, np.zeros(points)  # square wave: Phi'' is impulses, left out
+
     @property
     def wavelength(self):
         """lambda: the x-extent of one period of the shape, m."""
@@ -113,55 +147,71 @@ def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample
 
     q and v are the reduced coordinates (x1, y1, phi...) and rates of Appendix B, so that the
     result object is the same as for the free rod. The run starts with the mass centre at the
-    origin moving at ``com_velocity`` (m/s; default at rest).
+    origin moving at ``com_velocity`` (m/s; default at rest). Taylor's drag or no fluid runs in
+    the compiled RK4 loop (anguilla._kernels.run_prescribed); another force law in numpy.
     """
     h = body.h
     m = body.mass
     M = m.sum()
     s = body.s_nodes
-
     evaluate = profile.prepare(s)
-
-    def shape_at(t):
-        phi, dphi = evaluate(wave_speed * t)
-        return phi, -wave_speed * dphi
-
-    def relative(phi, phid):
-        # midpoint positions and velocities relative to the mass centre
-        x, y = rod.positions(h, 0.0, 0.0, phi)
-        vx, vy = rod.velocities(h, 0.0, 0.0, phi, phid)
-        return (x - x @ m / M, y - y @ m / M, vx - vx @ m / M, vy - vy @ m / M)
-
-    def accel(t, V):
-        phi, phid = shape_at(t)
-        x, y, vx, vy = relative(phi, phid)
-        if body_force is None:
-            return np.zeros(2)
-        wx, wy = body_force(x, y, vx + V[0], vy + V[1], phi, t)
-        return np.array([h * np.sum(wx), h * np.sum(wy)]) / M
-
     n_steps = int(round(t_end / dt))
     n_out = n_steps // sample_every + 1
+    taylor_params = getattr(body_force, "taylor", None)
+    if body_force is None or taylor_params is not None:
+        from anguilla import _kernels
+
+        rho_f, mu, cn = taylor_params or (1.0e3, 1.0e-3, 1.0)
+        g0, g1, g2 = profile.grid()
+        t_out = np.zeros(n_out)
+        X_out = np.zeros((n_out, 2))
+        V_out = np.zeros((n_out, 2))
+        k = _kernels.run_prescribed(h, m, body.a_nodes, rho_f, mu, cn, body_force is not None, s,
+                                    g0, g1, g2, profile.length, wave_speed, dt, n_steps,
+                                    sample_every, np.asarray(com_velocity, float), t_out, X_out, V_out)
+        t_out, X_out, V_out = t_out[:k], X_out[:k], V_out[:k]
+    else:
+        t_out, X_out, V_out = _rk4_numpy(body, evaluate, wave_speed, body_force, dt, n_steps,
+                                         sample_every, com_velocity)
+    # reduced coordinates at the samples
+    q = np.zeros((len(t_out), body.n_links + 2))
+    v = np.zeros_like(q)
+    for j, t in enumerate(t_out):
+        phi, dphi = evaluate(wave_speed * t)
+        phid = -wave_speed * dphi
+        x, y = rod.positions(h, 0.0, 0.0, phi)
+        vx, vy = rod.velocities(h, 0.0, 0.0, phi, phid)
+        q[j, :2] = X_out[j] + (x[0] - x @ m / M, y[0] - y @ m / M)
+        q[j, 2:] = phi
+        v[j, :2] = V_out[j] + (vx[0] - vx @ m / M, vy[0] - vy @ m / M)
+        v[j, 2:] = phid
+    return t_out, q, v
+
+
+def _rk4_numpy(body, evaluate, wave_speed, body_force, dt, n_steps, sample_every, com_velocity):
+    """The same RK4 on the mass centre in numpy, for user force laws."""
+    h, m = body.h, body.mass
+    M = m.sum()
+
+    def accel(t, V):
+        phi, dphi = evaluate(wave_speed * t)
+        phid = -wave_speed * dphi
+        x, y = rod.positions(h, 0.0, 0.0, phi)
+        vx, vy = rod.velocities(h, 0.0, 0.0, phi, phid)
+        wx, wy = body_force(x - x @ m / M, y - y @ m / M, vx - vx @ m / M + V[0],
+                            vy - vy @ m / M + V[1], phi, t)
+        return np.array([h * np.sum(wx), h * np.sum(wy)]) / M
+
+    n_out = n_steps // sample_every + 1
     t_out = np.zeros(n_out)
-    q_out = np.zeros((n_out, body.n_links + 2))
-    v_out = np.zeros((n_out, body.n_links + 2))
+    X_out = np.zeros((n_out, 2))
+    V_out = np.zeros((n_out, 2))
     X = np.zeros(2)
     V = np.array(com_velocity, dtype=float)
-
-    def store(k, t, X, V):
-        phi, phid = shape_at(t)
-        x, y, vx, vy = relative(phi, phid)
-        t_out[k] = t
-        q_out[k, :2] = X + (x[0], y[0])
-        q_out[k, 2:] = phi
-        v_out[k, :2] = V + (vx[0], vy[0])
-        v_out[k, 2:] = phid
-
-    store(0, 0.0, X, V)
+    V_out[0] = V
     k = 1
     for step in range(n_steps):
         t = step * dt
-        # classical RK4 on (X, V)
         a1 = accel(t, V)
         a2 = accel(t + dt / 2, V + dt / 2 * a1)
         a3 = accel(t + dt / 2, V + dt / 2 * a2)
@@ -169,6 +219,6 @@ def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample
         X = X + dt * V + dt * dt / 6 * (a1 + a2 + a3)
         V = V + dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
         if (step + 1) % sample_every == 0:
-            store(k, t + dt, X, V)
+            t_out[k], X_out[k], V_out[k] = t + dt, X, V
             k += 1
-    return t_out[:k], q_out[:k], v_out[:k]
+    return t_out[:k], X_out[:k], V_out[:k]

@@ -105,8 +105,19 @@ def resolve(names):
     return paths
 
 
-def reproduce(names=(), output_dir=DEFAULT_OUTPUT, cell_timeout=600, jobs=1, stream=sys.stderr):
-    """Run the notebooks ``names`` (all by default); return the list of outcomes."""
+def _declared(path):
+    import papermill
+
+    return set(papermill.inspect_notebook(str(path)))
+
+
+def reproduce(names=(), output_dir=DEFAULT_OUTPUT, cell_timeout=600, jobs=1, stream=sys.stderr,
+              recompute=True):
+    """Run the notebooks ``names`` (all by default); return the list of outcomes.
+
+    Notebooks with a ``recompute`` parameter get ``recompute=True`` (unless ``recompute`` is
+    False), so that a full reproduction rebuilds the cached data in ``data/`` from scratch.
+    """
     from tqdm.auto import tqdm
 
     paths = resolve(names)
@@ -115,12 +126,12 @@ def reproduce(names=(), output_dir=DEFAULT_OUTPUT, cell_timeout=600, jobs=1, str
     output_dir.mkdir(parents=True, exist_ok=True)
     outcomes = []
     with concurrent.futures.ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [
-            pool.submit(
-                run_notebook, p, output_dir / p.name, {"figure_dir": str(figures)}, cell_timeout
-            )
-            for p in paths
-        ]
+        futures = []
+        for p in paths:
+            params = {"figure_dir": str(figures)}
+            if recompute and "recompute" in _declared(p):
+                params["recompute"] = True
+            futures.append(pool.submit(run_notebook, p, output_dir / p.name, params, cell_timeout))
         bar = tqdm(total=len(futures), desc="notebooks", unit="nb", file=stream, disable=None)
         for future in concurrent.futures.as_completed(futures):
             outcome = future.result()

@@ -17,6 +17,8 @@ import concurrent.futures
 import itertools
 import math
 import os
+import sys
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,6 +47,19 @@ def grid_points(grid):
             raise ValueError("grid = [] is empty")
         return [dict(p) for p in grid]
     raise ValueError(f"grid = {grid!r} must be a dict of name -> values or a list of dicts")
+
+
+class _NoBar:
+    """Stands in for tqdm when no progress bar is wanted (not a terminal, nbval, CI logs)."""
+
+    def __init__(self, *args, **kwargs):
+        pass
+
+    def update(self, n=1):
+        pass
+
+    def close(self):
+        pass
 
 
 def _call(fn, point):
@@ -149,14 +164,21 @@ def sweep(fn, grid, executor=None, *, max_workers=None, progress=None, desc="swe
         max_workers = validation.integer("max_workers", max_workers, 1, 4096)
     if progress is not None:
         progress = validation.boolean("progress", progress)
-    from tqdm.auto import tqdm
+    else:
+        progress = bool(getattr(sys.stderr, "isatty", lambda: False)())
+    if progress:
+        with warnings.catch_warnings():  # tqdm.auto warns when ipywidgets is missing
+            warnings.simplefilter("ignore")
+            from tqdm.auto import tqdm
+    else:
+        tqdm = _NoBar
 
     own = executor is None
     if own:
         cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
         workers = max_workers or cores or 1
         executor = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(points)))
-    bar = tqdm(total=len(points), desc=desc, unit="pt", disable=None if progress is None else not progress)
+    bar = tqdm(total=len(points), desc=desc, unit="pt")
     outcomes = [None] * len(points)
     try:
         futures = {executor.submit(_call, fn, p): i for i, p in enumerate(points)}

@@ -26,6 +26,11 @@ QUICK = {
         {"wave_moduli": [0.5], "melnikov_moduli": [0.2, 0.95], "dps": 30, "n_points": 50},
         ["k =  0.5: period 4K", "  0.2 |", " 0.95 |"],
     ),
+    "4.1-prescribed-shapes.ipynb": (
+        {"shapes": ["sine", "square-wave"], "b_over_lambda": [0.1, 0.2], "n_links": 12, "t_end": 3.0,
+         "max_workers": 1, "data_dir": None},
+        ["cache: wrote fig8-prescribed-shapes.json", "4 of 4 points succeeded", "   0.200 |"],
+    ),
 }
 
 
@@ -48,6 +53,8 @@ def test_every_notebook_has_quick_parameters():
 def test_notebook_runs_under_papermill_with_other_parameters(name, tmp_path):
     params, expected = QUICK[name]
     params = dict(params, figure_dir=str(tmp_path / "figures"))
+    if "data_dir" in params:  # never write into the checkout's data/
+        params["data_dir"] = str(tmp_path / "data")
     outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name, params, cell_timeout=300)
     assert outcome.ok, outcome.message
     nb = nbformat.read(tmp_path / name, as_version=4)

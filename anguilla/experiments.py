@@ -1,0 +1,43 @@
+"""The experiments of Sect. 4 as sweep points: module-level functions of plain parameters.
+
+Each returns a dict of numbers, so that :func:`anguilla.sweep.sweep` can run it in worker
+processes (or on a dask cluster) and :mod:`anguilla.cache` can store it. SI units in, SI and
+dimensionless numbers out (keys say which).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import optimize
+
+from anguilla import prescribed, simulation, taylor, validation
+
+
+def amplitude_for(shape, b_over_lambda, length):
+    """B (m) of the prescribed ``shape`` whose own B/lambda is the given value.
+
+    For the sine this is eq. (14); for the other shapes lambda is the x-extent of one period of
+    the shape itself, found by root finding.
+    """
+    r = validation.real("b_over_lambda", b_over_lambda, 0.0, low_open=True)
+    if shape == "sine":
+        return float(taylor.amplitude_from_b_over_lambda(r, length))
+
+    def gap(B):
+        p = prescribed.Profile(shape, B, length)
+        return B / p.wavelength - r
+
+    top = 0.9999 * prescribed.Profile(shape, 1e-3 * length, length).max_amplitude()
+    if gap(top) < 0:
+        raise ValueError(f"b_over_lambda = {r!r} is out of range for the {shape} profile: "
+                         f"allowed up to {top / prescribed.Profile(shape, top, length).wavelength:.4g}")
+    return float(optimize.brentq(gap, 1e-6 * length, top, xtol=1e-12))
+
+
+def prescribed_point(shape, b_over_lambda, n_links=100, length=0.2, radius=0.01, frequency=2.0,
+                     t_end=25.0, dt=1e-3):
+    """Fig. 8: asymptotic speed V/u and time to reach it for a prescribed shape, from rest."""
+    B = amplitude_for(shape, b_over_lambda, length)
+    res = simulation.simulate(prescribed_shape=shape, amplitude=B, n_links=n_links, length=length,
+                              radius=radius, frequency=frequency, t_end=t_end, dt=dt,
+                              output_interval=5 * dt)
+    return {"amplitude_m": B, "mas": res.mas, "time_to_mas_s": res.time_to_mas}
