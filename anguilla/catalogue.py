@@ -39,6 +39,13 @@ NOTEBOOKS = (
         title="Rods with prescribed shapes",
         runtime="5 s (cache), 1 min (recompute)",
     ),
+    Notebook(
+        file="4.2-code-verification.ipynb",
+        section="4.2",
+        figures="conservation, energy balance (55)-(56), cnoidal wave (57), convergence, spectrum",
+        title="The numerical scheme and code verification",
+        runtime="1 min",
+    ),
 )
 
 

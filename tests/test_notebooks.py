@@ -31,6 +31,12 @@ QUICK = {
          "max_workers": 1, "data_dir": None},
         ["cache: wrote fig8-prescribed-shapes.json", "4 of 4 points succeeded", "   0.200 |"],
     ),
+    "4.2-code-verification.ipynb": (
+        {"conservation_links": 6, "conservation_time": 0.05, "balance_time": 1.0, "cnoidal_links": [8, 16],
+         "convergence_links": [10, 20], "convergence_steps": [0.002, 0.001, 0.0005], "convergence_time": 2.0,
+         "spectrum_links": 10},
+        ["N = 6, 0.05 s: max E^n", "N =  16: max |phi - phi_exact|", "N = 10: most negative real part"],
+    ),
 }
 
 
