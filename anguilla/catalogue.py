@@ -46,6 +46,13 @@ NOTEBOOKS = (
         title="The numerical scheme and code verification",
         runtime="1 min",
     ),
+    Notebook(
+        file="4.3.1-hydrodynamic-forces-and-turning.ipynb",
+        section="4.3.1",
+        figures="Figs. 9, 10; turning rate vs mean curvature; animation",
+        title="Hydrodynamic forces: swimming and turning",
+        runtime="20 s",
+    ),
 )
 
 

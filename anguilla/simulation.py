@@ -118,9 +118,12 @@ class SimulationResult:
         """Centrelines at the sample times nearest to ``times``: array (len(times), N + 1, 2), m.
 
         The N + 1 points are the head, the joints and the tail. ``frame="com"`` subtracts the
-        mass centre at that time.
+        mass centre at that time; ``frame="aligned"`` also turns every shape by one fixed angle,
+        minus the body's mean orientation over the last activation period (the mass-weighted mean
+        link angle), so that the body lies along +x with its head at the left and its yawing in
+        the period is kept (as in the paper's Fig. 10).
         """
-        validation.choice("frame", frame, ("lab", "com"))
+        validation.choice("frame", frame, ("lab", "com", "aligned"))
         times = np.atleast_1d(validation.real_array("times", times, self.t[0], self.t[-1]))
         idx = np.clip(np.rint((times - self.t[0]) / (self.t[1] - self.t[0])).astype(int), 0,
                       len(self.t) - 1)
@@ -131,9 +134,14 @@ class SimulationResult:
             head = self.head[i]
             pts = head + np.concatenate([[[0.0, 0.0]], np.cumsum(
                 h * np.stack([np.cos(ph), np.sin(ph)], -1), axis=0)])
-            if frame == "com":
+            if frame != "lab":
                 pts = pts - self.com[i]
             out[j] = pts
+        if frame == "aligned":
+            k = min(self.samples_per_period, len(self.t) - 1)
+            theta = float(np.mean(self.phi[-k - 1:] @ self.body.mass) / self.body.total_mass)
+            c, s_ = np.cos(-theta), np.sin(-theta)
+            out = out @ np.array([[c, s_], [-s_, c]])
         return out
 
     # --- swimming speed -------------------------------------------------------------------

@@ -37,6 +37,11 @@ QUICK = {
          "spectrum_links": 10},
         ["N = 6, 0.05 s: max E^n", "N =  16: max |phi - phi_exact|", "N = 10: most negative real part"],
     ),
+    "4.3.1-hydrodynamic-forces-and-turning.ipynb": (
+        {"n_links": 12, "t_end": 3.0, "turning_curvatures": [-3.0, 3.0], "mean_curvature": -3.0,
+         "animation_frames": 3},
+        ["kappa_bar =  -3.0 1/m: turning rate", "at kappa_bar = -3 1/m"],
+    ),
 }
 
 
