@@ -194,26 +194,32 @@ def _sbdf_step(h, mass, inertia, EI, delta, c, sin_s, cos_s, vphis, hx, hy, hphi
 
 
 @njit(cache=True)
+def _hermite(grid0, grid1, dz, z):
+    """Cubic Hermite interpolation at z of a periodic function with values grid0, slopes grid1."""
+    m = grid0.shape[0]
+    x = z / dz
+    i0 = int(x)
+    if i0 >= m:
+        i0 = m - 1
+    u = x - i0
+    i1 = (i0 + 1) % m
+    u2 = u * u
+    u3 = u2 * u
+    return ((2 * u3 - 3 * u2 + 1) * grid0[i0] + (u3 - 2 * u2 + u) * dz * grid1[i0]
+            + (-2 * u3 + 3 * u2) * grid0[i1] + (u3 - u2) * dz * grid1[i1])
+
+
+@njit(cache=True)
 def kappa_at(kappa, t, s_joints, grid0, grid1, period_length, wave_speed, scale, mean):
     """kappa(s_j, t) = scale_j kappa0(s_j - u t) + mean by cubic Hermite interpolation of kappa0.
 
     grid0/grid1 hold kappa0 and d kappa0/d zeta on a uniform periodic grid (from the exact
     Fourier series), so the interpolation error is O(dzeta^4), negligible at 4096 points.
     """
-    m = grid0.shape[0]
-    dz = period_length / m
+    dz = period_length / grid0.shape[0]
     for j in range(s_joints.shape[0]):
         z = (s_joints[j] - wave_speed * t) % period_length
-        x = z / dz
-        i0 = int(x)
-        if i0 >= m:
-            i0 = m - 1
-        u = x - i0
-        i1 = (i0 + 1) % m
-        u2 = u * u
-        u3 = u2 * u
-        val = ((2 * u3 - 3 * u2 + 1) * grid0[i0] + (u3 - 2 * u2 + u) * dz * grid1[i0]
-               + (-2 * u3 + 3 * u2) * grid0[i1] + (u3 - u2) * dz * grid1[i1])
+        val = _hermite(grid0, grid1, dz, z)
         kappa[j] = scale[j] * val + mean
 
 
@@ -337,21 +343,6 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
             v_out[k, :] = v
             k += 1
     return k, 0, q, v, qo, vo
-
-
-@njit(cache=True)
-def _hermite(grid0, grid1, dz, z):
-    m = grid0.shape[0]
-    x = z / dz
-    i0 = int(x)
-    if i0 >= m:
-        i0 = m - 1
-    u = x - i0
-    i1 = (i0 + 1) % m
-    u2 = u * u
-    u3 = u2 * u
-    return ((2 * u3 - 3 * u2 + 1) * grid0[i0] + (u3 - 2 * u2 + u) * dz * grid1[i0]
-            + (-2 * u3 + 3 * u2) * grid0[i1] + (u3 - u2) * dz * grid1[i1])
 
 
 @njit(cache=True)

@@ -188,6 +188,16 @@ def constraint_rhs(h, phi, phid):
             -0.5 * h * (s[:-1] * w2[:-1] + s[1:] * w2[1:]))
 
 
+def body_forces(body, phi, phid, vx1, vy1, body_force, t):
+    """Midpoint velocities and the body force per unit length (Wx, Wy) on each link (N/m)."""
+    vx, vy = velocities(body.h, vx1, vy1, phi, phid)
+    if body_force is None:
+        return vx, vy, np.zeros(body.n_links), np.zeros(body.n_links)
+    x, y = positions(body.h, 0.0, 0.0, phi)
+    wx, wy = body_force(x, y, vx, vy, phi, t)
+    return vx, vy, wx, wy
+
+
 def accelerations(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0):
     """(x1dd, y1dd, phidd) of the free rod, from the banded augmented system.
 
@@ -205,12 +215,7 @@ def accelerations(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0):
         positions are not needed by Taylor's drag and are passed relative to link 1.
     """
     h = body.h
-    vx, vy = velocities(h, vx1, vy1, phi, phid)
-    if body_force is not None:
-        x, y = positions(h, 0.0, 0.0, phi)
-        wx, wy = body_force(x, y, vx, vy, phi, t)
-    else:
-        wx = wy = np.zeros(body.n_links)
+    _, _, wx, wy = body_forces(body, phi, phid, vx1, vy1, body_force, t)
     el, dm = joint_moments(body, phi, phid, kappa)
     cx, cy = constraint_rhs(h, phi, phid)
     ax, ay, aphi, _, _ = solve_augmented(body, phi, body.inertia, np.zeros(body.n_links - 1),
@@ -236,12 +241,7 @@ def accelerations_appendix_b(body, phi, phid, vx1, vy1, kappa, body_force=None, 
     h = body.h
     m = body.mass
     c, s = np.cos(phi), np.sin(phi)
-    vx, vy = velocities(h, vx1, vy1, phi, phid)
-    if body_force is not None:
-        x, y = positions(h, 0.0, 0.0, phi)
-        wx, wy = body_force(x, y, vx, vy, phi, t)
-    else:
-        wx = wy = np.zeros(n)
+    _, _, wx, wy = body_forces(body, phi, phid, vx1, vy1, body_force, t)
     # (80): A is (N-1)x(N-1), A_ii = -(1/m_i + 1/m_{i+1}), A_{i,i+1} = A_{i+1,i} = 1/m_{i+1}
     A = np.diag(-(1 / m[:-1] + 1 / m[1:])) + np.diag(1 / m[1:-1], 1) + np.diag(1 / m[1:-1], -1)
     Ap = np.zeros((n, n))
@@ -346,12 +346,7 @@ def accelerations_periodic(body, phi, phid, vx1, vy1, kappa, body_force=None, t=
     EI = body.EI[0] if body.EI.size else body.youngs_modulus * np.pi * body.a_nodes[0] * body.b_nodes[0] ** 3 / 4
     delta = body.delta[0] if body.delta.size else 0.0
     c, s = np.cos(phi), np.sin(phi)
-    vx, vy = velocities(h, vx1, vy1, phi, phid)
-    if body_force is not None:
-        x, y = positions(h, 0.0, 0.0, phi)
-        wx, wy = body_force(x, y, vx, vy, phi, t)
-    else:
-        wx = wy = np.zeros(n)
+    _, _, wx, wy = body_forces(body, phi, phid, vx1, vy1, body_force, t)
     nxt = np.roll(np.arange(n), -1)
     prv = np.roll(np.arange(n), 1)
     moments = EI * ((phi[nxt] - phi) / h - kappa) + delta * (phid[nxt] - phid) / h  # joints 1..N

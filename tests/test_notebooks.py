@@ -90,6 +90,13 @@ def test_bad_papermill_parameter_gives_clear_error_naming_it(tmp_path):
     assert "ValueError: n_points = -5 is out of range: allowed [10, 100000]" in outcome.message
 
 
+def test_full_reproduction_recomputes_cached_sweeps():
+    # `python -m anguilla reproduce` passes recompute=True to every notebook that declares it
+    declared = {p.name: reproduce._declared(p) for p in reproduce.resolve([])}
+    assert "recompute" in declared["4.1-prescribed-shapes.ipynb"]
+    assert all("figure_dir" in d for d in declared.values())
+
+
 def test_notebook_conventions():
     for path in sorted(NOTEBOOKS.glob("*.ipynb")):
         nb = nbformat.read(path, as_version=4)
