@@ -53,6 +53,27 @@ NOTEBOOKS = (
         title="Hydrodynamic forces: swimming and turning",
         runtime="20 s",
     ),
+    Notebook(
+        file="4.3.2-acceleration-and-activation-strength.ipynb",
+        section="4.3.2",
+        figures="Figs. 11, 12; mass-centre oscillation; the MAS deficit decomposed",
+        title="Acceleration to asymptotic speed and activation strength",
+        runtime="15 s (cache), 40 s (recompute)",
+    ),
+    Notebook(
+        file="4.3.3-stiffness-and-taper.ipynb",
+        section="4.3.3",
+        figures="Figs. 13, 14",
+        title="Effects of stiffness and taper",
+        runtime="10 s (cache), 30 s (recompute)",
+    ),
+    Notebook(
+        file="4.3.4-discretisation-and-softening.ipynb",
+        section="4.3.4",
+        figures="Fig. 15; size of the softening term (59)",
+        title="Discretisation and softening",
+        runtime="5 s (cache), 20 s (recompute)",
+    ),
 )
 
 

@@ -56,3 +56,26 @@ def turning_point(mean_curvature, amplitude=0.025, taper=0.5, n_links=40, t_end=
     d1, d0 = X[-1] - X[-1 - k], X[-1 - k] - X[-1 - 2 * k]
     rate = float(np.angle(complex(*d1) / complex(*d0)) / res.period)
     return {"turning_rate_rad_s": rate, "mas": res.mas}
+
+
+def swim_point(amplitude=0.025, youngs_modulus=0.7e6, taper=0.0, circular=True,
+               activation="constant-curvature", n_links=40, softening=False, t_end=10.0,
+               reference_modulus=0.7e6):
+    """Sects. 4.3.2-4.3.4: MAS, time to MAS and the steady oscillation of a swimming rod from rest.
+
+    Returns the MAS (V/u), the time to reach it (s), and, over the last activation period, the
+    half-amplitudes (m) of the mass centre's oscillation across and along its mean path.
+    """
+    res = simulation.simulate(amplitude=amplitude, youngs_modulus=youngs_modulus, taper=taper,
+                              circular=circular, activation=activation, n_links=n_links,
+                              softening=softening, t_end=t_end, reference_modulus=reference_modulus)
+    k = res.samples_per_period
+    X = res.com[-k - 1:]
+    d = X[-1] - X[0]
+    e = d / np.linalg.norm(d)
+    rel = X - X[0] - np.outer(np.linspace(0, 1, len(X)), d)  # remove the mean drift
+    along = rel @ e
+    across = rel @ np.array([-e[1], e[0]])
+    return {"mas": res.mas, "time_to_mas_s": res.time_to_mas,
+            "lateral_oscillation_m": 0.5 * float(np.ptp(across)),
+            "axial_oscillation_m": 0.5 * float(np.ptp(along))}

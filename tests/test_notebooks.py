@@ -42,6 +42,20 @@ QUICK = {
          "animation_frames": 3},
         ["kappa_bar =  -3.0 1/m: turning rate", "at kappa_bar = -3 1/m"],
     ),
+    "4.3.2-acceleration-and-activation-strength.ipynb": (
+        {"amplitudes_cm": [1.5, 2.5, 3.5], "time_series_cm": [2.5, 3.5], "n_links": 12, "t_end": 4.0,
+         "stiffness_MPa": [0.7, 70.0], "max_workers": 1, "data_dir": None},
+        ["cache: wrote fig11-activation-strength.json", "3 of 3 points succeeded", "  3.50 |"],
+    ),
+    "4.3.3-stiffness-and-taper.ipynb": (
+        {"activation_moduli_MPa": [0.5, 0.7, 1.0], "curvature_moduli_MPa": [0.1, 10.0], "tapers": [0.0, 0.5],
+         "n_links": 10, "t_end": 3.0, "max_workers": 1, "data_dir": None},
+        ["cache: wrote fig14-taper.json", "8 of 8 points succeeded"],
+    ),
+    "4.3.4-discretisation-and-softening.ipynb": (
+        {"links": [10, 20], "t_end": 3.0, "max_workers": 1, "data_dir": None},
+        ["cache: wrote fig15-discretisation.json", "4 of 4 points succeeded", "  20 | "],
+    ),
 }
 
 

@@ -1,0 +1,50 @@
+"""Qualitative claims of Sects. 4.3.2-4.3.4 on fresh coarse computations (not the cache), so that a
+regression in the physics fails a test rather than only changing a picture."""
+import numpy as np
+import pytest
+
+from anguilla import experiments, taylor
+
+COARSE = dict(n_links=20, t_end=6.0)
+
+
+@pytest.fixture(scope="module")
+def amplitude_scan():
+    B = np.array([0.012, 0.018, 0.025, 0.032, 0.04])
+    return B, [experiments.swim_point(amplitude=b, **COARSE) for b in B]
+
+
+def test_fig11_mas_has_an_interior_maximum_in_b_over_lambda_below_taylor(amplitude_scan):
+    B, out = amplitude_scan
+    mas = np.array([o["mas"] for o in out])
+    i = int(np.argmax(mas))
+    assert 0 < i < len(B) - 1
+    r = taylor.b_over_lambda_from_amplitude(B, 0.2)
+    assert np.all(mas < taylor.swimming_speed(r, np.sqrt(8000.0), "body"))
+
+
+def test_fig11_time_to_mas_decreases_with_amplitude(amplitude_scan):
+    _, out = amplitude_scan
+    assert np.all(np.diff([o["time_to_mas_s"] for o in out]) < 0)
+
+
+def test_fig13_constant_curvature_mas_decreases_with_stiffness():
+    mas = [experiments.swim_point(youngs_modulus=E, **COARSE)["mas"] for E in (0.1e6, 1e6, 10e6)]
+    assert mas[0] > mas[1] > mas[2]
+    assert 0.05 < (mas[0] - mas[2]) / mas[0] < 0.25  # "modestly" (paper 0.53 -> 0.48)
+
+
+def test_fig13_constant_activation_mas_has_an_interior_maximum_in_stiffness():
+    mas = [experiments.swim_point(youngs_modulus=E, activation="constant-activation", **COARSE)["mas"]
+           for E in (0.4e6, 0.7e6, 1.5e6)]
+    assert mas[1] > mas[0] and mas[1] > mas[2]
+
+
+def test_fig15_mas_varies_by_less_than_one_percent_for_n_at_least_30():
+    mas = [experiments.swim_point(n_links=n, t_end=6.0)["mas"] for n in (30, 60)]
+    assert abs(mas[0] / mas[1] - 1) < 0.01
+
+
+def test_fig14_constant_curvature_taper_raises_mas_at_large_taper():
+    mas = [experiments.swim_point(taper=r, **COARSE)["mas"] for r in (0.0, 0.35, 0.7)]
+    assert mas[2] > mas[1] > mas[0]
