@@ -158,6 +158,15 @@ class SimulationResult:
             out[k:] = np.linalg.norm(X[k:] - X[:-k], axis=1) / (self.period * self.wave_speed)
         return out
 
+    def period_speed_x(self):
+        """Like :meth:`period_speed` but for the displacement along -x only."""
+        k = self.samples_per_period
+        X = self.com
+        out = np.full(len(self.t), np.nan)
+        if len(self.t) > k:
+            out[k:] = -(X[k:, 0] - X[:-k, 0]) / (self.period * self.wave_speed)
+        return out
+
     @property
     def mas(self):
         """Mean asymptotic speed V/u: Vbar over the last period (NaN if shorter than one)."""
@@ -166,11 +175,20 @@ class SimulationResult:
     @property
     def time_to_mas(self):
         """First time (s) after which Vbar stays within 0.01 of the MAS (NaN if never)."""
-        vbar = self.period_speed()
+        return self.time_to_reach(0.01)
+
+    def time_to_reach(self, band=0.01, speed="path"):
+        """First time (s) after which the one-period speed stays within ``band`` of its final value.
+
+        ``speed="path"``: Vbar (displacement magnitude, the default definition); ``"x"``: the
+        component along -x only (the paper's "rod swimming in the -x direction" may mean it).
+        """
+        band = validation.real("band", band, 0.0, 1.0, low_open=True)
+        vbar = self.period_speed() if speed == "path" else self.period_speed_x()
         mas = vbar[-1]
         if not np.isfinite(mas):
             return float("nan")
-        outside = np.flatnonzero(~(np.abs(vbar - mas) <= 0.01))
+        outside = np.flatnonzero(~(np.abs(vbar - mas) <= band))
         if outside.size == 0:
             return float(self.t[0])
         last = outside[-1]

@@ -48,3 +48,11 @@ def test_fig15_mas_varies_by_less_than_one_percent_for_n_at_least_30():
 def test_fig14_constant_curvature_taper_raises_mas_at_large_taper():
     mas = [experiments.swim_point(taper=r, **COARSE)["mas"] for r in (0.0, 0.35, 0.7)]
     assert mas[2] > mas[1] > mas[0]
+
+
+def test_fig12_prescribed_shape_swims_faster_than_prescribed_curvature():
+    import anguilla
+
+    shape = anguilla.simulate(prescribed_shape="sine", amplitude=0.025, n_links=20, t_end=6.0).mas
+    curvature = anguilla.simulate(amplitude=0.025, n_links=20, t_end=6.0).mas
+    assert shape > curvature + 0.05

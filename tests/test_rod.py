@@ -390,3 +390,14 @@ def test_two_wavelengths_per_body_length():
     assert act2.wave_speed == pytest.approx(2.0 * 0.1)  # u = f l / w
     res = anguilla.simulate(amplitude=0.012, wavelengths=2.0, n_links=40, t_end=3.0)
     assert 0.1 < res.mas < 1.0
+
+
+def test_alternative_speed_and_time_definitions():
+    res = anguilla.simulate(n_links=20, t_end=6.0)
+    assert res.time_to_reach(0.01) == res.time_to_mas
+    assert res.time_to_reach(0.005) >= res.time_to_reach(0.01) >= res.time_to_reach(0.02)
+    # along -x the speed is the path speed times the cosine of the heading offset
+    along_x = res.period_speed_x()[-1]
+    assert along_x == pytest.approx(res.mas * abs(np.cos(res.heading)), rel=1e-9)
+    with pytest.raises(ValueError, match=r"band = 0\.0"):
+        res.time_to_reach(0.0)
