@@ -8,6 +8,9 @@ Modules, one per concept of the paper:
 - :mod:`anguilla.cnoidal` -- cnoidal travelling waves and the Melnikov function (Sect. 2.3, App. A)
 - :mod:`anguilla.body`, :mod:`anguilla.activation`, :mod:`anguilla.rod`, :mod:`anguilla.simulation`
   -- the rod simulator (Sects. 3-4, App. B): ``anguilla.simulate(...)``
+- :mod:`anguilla.muscle` -- links, muscles and calcium-driven curvature (Sects. 3.1-3.2)
+- :mod:`anguilla.sweep`, :mod:`anguilla.cache`, :mod:`anguilla.experiments` -- parameter sweeps,
+  the data/ cache and the experiments of Sect. 4
 - :mod:`anguilla.units` -- SI <-> the paper's units (cm, s, MPa, g/cm^3)
 - :mod:`anguilla.style` -- the one matplotlib style of the collection
 - :mod:`anguilla.validation` -- checks of user input with clear errors
@@ -23,7 +26,8 @@ import importlib
 __version__ = "0.1.0"
 
 _SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
-               "paper", "body", "activation", "rod", "simulation")
+               "paper", "body", "activation", "rod", "simulation", "muscle", "prescribed",
+               "sweep", "cache", "experiments")
 _EXPORTS = {"simulate": "simulation", "SimulationResult": "simulation",
             "SimulationError": "simulation"}
 

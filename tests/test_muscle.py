@@ -1,0 +1,100 @@
+"""anguilla.muscle (Sects. 3.1-3.2): joint geometry, the cascade, and calcium-driven curvature."""
+import numpy as np
+import pytest
+from scipy import integrate
+
+import anguilla
+from anguilla import muscle
+
+
+def test_exact_torque_tends_to_eq41_for_small_angles():
+    h, w, nu, gamma = 0.005, 0.01, 3.0, 0.02
+    for psi in (1e-3, 1e-4):
+        jt = muscle.joint_torque(psi, 0.3, 0.2, 0.1, h=h, w=w, nu=nu, gamma=gamma)
+        # the difference is second order in psi (and in psi * psi_t)
+        assert abs(jt.torque - jt.leading_order) < 50 * psi**2 * max(nu, 1.0) * w
+    big = muscle.joint_torque(0.5, 0.0, 0.2, 0.1, h=h, w=w, nu=nu)
+    assert abs(big.torque - big.leading_order) > 1e-6  # the leading order departs at large angles
+
+
+def test_collapse_regime_beyond_pi_minus_two_beta():
+    h, w = 0.01, 0.005
+    beta = np.arctan(h / (2 * w))
+    jt = muscle.joint_torque([np.pi - 2 * beta - 0.01, np.pi - 2 * beta + 0.01], [0, 0], 1.0, 1.0, h=h, w=w, nu=1.0)
+    assert list(jt.collapsed) == [False, True]
+    # both moment arms change sign only past the collapse angle... the left arm vanishes there
+    assert jt.arm_left[0] > 0 > jt.arm_left[1]
+
+
+def test_eq42_recovers_rod_parameters():
+    h, w, nu, gamma = 0.005, 0.01, 3.0, 0.02
+    fR, fL = 0.3, 0.1
+    EI, kappa, delta = muscle.rod_parameters(fR, fL, h=h, w=w, nu=nu, gamma=gamma)
+    assert EI == pytest.approx(2 * nu * w**2 - h**2 / 4 * (fR + fL))
+    assert delta == pytest.approx(2 * gamma * w**2)
+    # the leading-order moment is EI (psi/h - kappa): check at two angles
+    for psi in (0.0, 0.02):
+        jt = muscle.joint_torque(psi, 0.0, fR, fL, h=h, w=w, nu=nu)
+        assert jt.leading_order == pytest.approx(EI * (psi / h - kappa), rel=1e-12, abs=1e-15)
+
+
+def test_cascade_impulse_response_solves_the_odes():
+    c1, c2, c3, c4, c5, c6 = muscle.CASCADE
+
+    def rhs(t, y):
+        b, bd, e, ed = y
+        return [bd, -c1 * bd - c2 * b, ed, -c4 * ed - c5 * e + c6 * b]
+
+    # a unit impulse in u gives beta'(0+) = c3 (time in ms, the cascade's units)
+    tau = np.linspace(0, 300, 31)
+    sol = integrate.solve_ivp(rhs, (0, 300), [0, c3, 0, 0], t_eval=tau, rtol=1e-11, atol=1e-14)
+    eta, eta_t = muscle.impulse_response(tau / 1000.0)
+    np.testing.assert_allclose(eta, sol.y[2], rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(eta_t / 1000.0, sol.y[3], rtol=1e-7, atol=1e-11)
+    assert np.all(muscle.impulse_response(np.array([-1.0]))[0] == 0)
+
+
+def test_periodic_steady_state_is_the_superposition_of_all_past_bursts():
+    spikes = muscle.burst_times(2.0, 0.4, 25.0)
+    T = 0.5
+    t = np.linspace(0, 0.5, 11)
+    eta, _ = muscle.periodic_eta(t, spikes, T)
+    # direct superposition over 20 past periods (the slowest mode decays in ~30 ms)
+    past = np.concatenate([spikes - k * T for k in range(20)])
+    direct = sum(muscle.impulse_response(t - tk)[0] for tk in past)
+    np.testing.assert_allclose(eta, direct, rtol=1e-5)
+
+
+def test_left_and_right_in_antiphase_and_curvature_travels():
+    act = muscle.MuscleActivation(spike_rate=20.0, gain=0.001)
+    s = np.linspace(0, 0.2, 9)
+    k0 = act(s, 0.1)
+    np.testing.assert_allclose(act(s, 0.1 + act.period / 2), -k0, atol=1e-12)  # antiphase
+    np.testing.assert_allclose(act(s + 0.05, 0.1 + 0.05 / act.wave_speed), k0, atol=1e-12)  # travels
+    eps = 1e-6
+    np.testing.assert_allclose(act.rate(s, 0.1), (act(s, 0.1 + eps) - act(s, 0.1 - eps)) / (2 * eps),
+                               rtol=1e-5, atol=1e-6)
+
+
+def test_more_spikes_raise_curvature():
+    lo = muscle.MuscleActivation(spike_rate=10.0, gain=0.001)
+    hi = muscle.MuscleActivation(spike_rate=30.0, gain=0.001)
+    t = np.linspace(0, 0.5, 200)
+    assert np.max(np.abs(hi(np.zeros_like(t), t))) > np.max(np.abs(lo(np.zeros_like(t), t)))
+
+
+def test_calcium_activation_swims_forward_in_the_simulator():
+    act = muscle.MuscleActivation(amplitude=0.025)
+    res = anguilla.simulate(activation=act, n_links=20, t_end=4.0)
+    assert 0.1 < res.mas < 0.8 and abs(abs(res.heading) - np.pi) < np.radians(30)
+
+
+@pytest.mark.parametrize("kwargs,match", [
+    (dict(spike_rate=-1.0, gain=1.0), r"spike_rate = -1\.0"),
+    (dict(duty_cycle=1.5, gain=1.0), r"duty_cycle = 1\.5"),
+    (dict(), r"give exactly one of gain"),
+    (dict(gain=1.0, asymmetry=2.0), r"asymmetry = 2\.0"),
+])
+def test_bad_input_raises_clear_errors(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        muscle.MuscleActivation(**kwargs)
