@@ -46,16 +46,11 @@ def prescribed_point(shape, b_over_lambda, n_links=100, length=0.2, radius=0.01,
 def turning_point(mean_curvature, amplitude=0.025, taper=0.5, n_links=40, t_end=8.0):
     """Sect. 4.3.1: turning rate (rad/s, positive counter-clockwise) for a mean curvature (1/m).
 
-    The rate is the angle between the mass centre's displacements over the last two activation
-    periods, divided by the period.
+    See :meth:`anguilla.simulation.SimulationResult.turning_rate`.
     """
     res = simulation.simulate(amplitude=amplitude, taper=taper, n_links=n_links, t_end=t_end,
                               mean_curvature=mean_curvature)
-    k = res.samples_per_period
-    X = res.com
-    d1, d0 = X[-1] - X[-1 - k], X[-1 - k] - X[-1 - 2 * k]
-    rate = float(np.angle(complex(*d1) / complex(*d0)) / res.period)
-    return {"turning_rate_rad_s": rate, "mas": res.mas}
+    return {"turning_rate_rad_s": res.turning_rate(), "mas": res.mas}
 
 
 def swim_point(amplitude=0.025, youngs_modulus=0.7e6, taper=0.0, circular=True,

@@ -85,31 +85,33 @@ class Profile:
         return optimize.brentq(lambda K: self._half_amplitude(K) - self.amplitude, 1e-12,
                                self._K_max(), xtol=1e-14)
 
+    def _sine_series(self):
+        """Fourier coefficients (in zeta) of Phi, Phi' = kappa0 and Phi'' of the sine profile."""
+        c = self._sine._coeffs
+        k = np.arange(c.size)
+        w = self.omega
+        phi = np.zeros_like(c)
+        phi[1:] = c[1:] / (1j * w * k[1:])  # Phi is the zero-mean integral of kappa0
+        return k, phi, c, 1j * w * k * c
+
     def __call__(self, zeta):
         """(Phi, dPhi/dzeta) at arc lengths zeta along the profile."""
         zeta = np.asarray(zeta, float)
-        if self._sine is not None:
-            c = self._sine._coeffs
-            k = np.arange(c.size)
-            w = self.omega
-            e = np.exp(1j * w * np.multiply.outer(zeta, k))
-            safe = np.where(k == 0, 1, k)
-            phi = np.real(e @ np.where(k == 0, 0, c / (1j * w * safe)))
-            return phi, np.real(e @ c)
-        return self._raw(zeta, self.K)
+        if self._sine is None:
+            return self._raw(zeta, self.K)
+        k, c_phi, c_kappa, _ = self._sine_series()
+        e = np.exp(1j * self.omega * np.multiply.outer(zeta, k))
+        return np.real(e @ c_phi), np.real(e @ c_kappa)
 
     def prepare(self, s):
         """An evaluator of (Phi, dPhi/dzeta) at zeta = s - u t for fixed s: f(u t)."""
         s = np.asarray(s, float)
         if self._sine is None:
             return lambda shift: self._raw(s - shift, self.K)
-        c = self._sine._coeffs
-        k = np.arange(c.size)
+        k, c_phi, c_kappa, _ = self._sine_series()
         w = self.omega
         base = np.exp(1j * w * np.multiply.outer(s, k))
-        safe = np.where(k == 0, 1, k)
-        cphi = base * np.where(k == 0, 0, c / (1j * w * safe))
-        ckap = base * c
+        cphi, ckap = base * c_phi, base * c_kappa
 
         def evaluate(shift):
             e = np.exp(-1j * w * k * shift)
@@ -121,13 +123,9 @@ class Profile:
         """Phi, Phi' and Phi'' on a uniform grid of one period (for the compiled integrator)."""
         z = np.arange(points) * self.length / points
         if self._sine is not None:
-            c = self._sine._coeffs
-            k = np.arange(c.size)
-            w = self.omega
-            e = np.exp(1j * w * np.multiply.outer(z, k))
-            safe = np.where(k == 0, 1, k)
-            return (np.real(e @ np.where(k == 0, 0, c / (1j * w * safe))), np.real(e @ c),
-                    np.real(e @ (1j * w * k * c)))
+            k, c_phi, c_kappa, c_dkappa = self._sine_series()
+            e = np.exp(1j * self.omega * np.multiply.outer(z, k))
+            return np.real(e @ c_phi), np.real(e @ c_kappa), np.real(e @ c_dkappa)
         phi, kappa = self._raw(z, self.K)
         if self.shape == "sine-of-curvature":
             return phi, kappa, self.K * self.omega * np.cos(self.omega * z)

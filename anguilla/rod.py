@@ -34,36 +34,28 @@ BANDS = 5  # sub- and super-diagonals of the augmented system
 # ---------------------------------------------------------------------------------------------
 # kinematics (69)-(72)
 # ---------------------------------------------------------------------------------------------
+def _chain(start, steps):
+    """start + the cumulative sums of steps along the last axis, starting with start itself."""
+    start = np.asarray(start, float)[..., None]
+    return np.concatenate([start, start + np.cumsum(steps, axis=-1)], axis=-1)
+
+
 def positions(h, x1, y1, phi):
-    """Midpoints (x_i, y_i) of all links from link 1's midpoint and the angles (69)-(72)."""
+    """Midpoints (x_i, y_i) of all links from link 1's midpoint and the angles (69)-(72).
+
+    Works on one state (phi of shape (N,)) or a time series (shape (T, N), x1 of shape (T,)).
+    """
     c, s = np.cos(phi), np.sin(phi)
-    x = np.empty(phi.shape)
-    y = np.empty(phi.shape)
-    x[..., 0] = x1
-    y[..., 0] = y1
-    x[..., 1:] = x1[..., None] + np.cumsum(0.5 * h * (c[..., :-1] + c[..., 1:]), axis=-1) \
-        if np.ndim(x1) else x1 + np.cumsum(0.5 * h * (c[:-1] + c[1:]))
-    y[..., 1:] = y1[..., None] + np.cumsum(0.5 * h * (s[..., :-1] + s[..., 1:]), axis=-1) \
-        if np.ndim(y1) else y1 + np.cumsum(0.5 * h * (s[:-1] + s[1:]))
-    return x, y
+    return (_chain(x1, 0.5 * h * (c[..., :-1] + c[..., 1:])),
+            _chain(y1, 0.5 * h * (s[..., :-1] + s[..., 1:])))
 
 
 def velocities(h, vx1, vy1, phi, phid):
     """Midpoint velocities from link 1's and the angular rates (time derivative of 69-72)."""
-    c, s = np.cos(phi), np.sin(phi)
-    wx = -s * phid
-    wy = c * phid
-    vx = np.empty(phi.shape)
-    vy = np.empty(phi.shape)
-    vx[..., 0] = vx1
-    vy[..., 0] = vy1
-    if np.ndim(vx1):
-        vx[..., 1:] = vx1[..., None] + np.cumsum(0.5 * h * (wx[..., :-1] + wx[..., 1:]), axis=-1)
-        vy[..., 1:] = vy1[..., None] + np.cumsum(0.5 * h * (wy[..., :-1] + wy[..., 1:]), axis=-1)
-    else:
-        vx[1:] = vx1 + np.cumsum(0.5 * h * (wx[:-1] + wx[1:]))
-        vy[1:] = vy1 + np.cumsum(0.5 * h * (wy[:-1] + wy[1:]))
-    return vx, vy
+    wx = -np.sin(phi) * phid
+    wy = np.cos(phi) * phid
+    return (_chain(vx1, 0.5 * h * (wx[..., :-1] + wx[..., 1:])),
+            _chain(vy1, 0.5 * h * (wy[..., :-1] + wy[..., 1:])))
 
 
 def centripetal(h, phi, phid):

@@ -21,6 +21,7 @@ within ``mas_tolerance``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy import integrate
@@ -93,21 +94,21 @@ class SimulationResult:
     def midpoint_velocities(self):
         return rod.velocities(self.body.h, self.vx1, self.vy1, self.phi, self.phid)
 
-    @property
+    @cached_property
     def com(self):
         """Mass-centre positions, shape (len(t), 2), m."""
         x, y = self.midpoints()
         m = self.body.mass
         return np.stack([x @ m, y @ m], axis=-1) / m.sum()
 
-    @property
+    @cached_property
     def com_velocity(self):
         """Mass-centre velocities, shape (len(t), 2), m/s."""
         vx, vy = self.midpoint_velocities()
         m = self.body.mass
         return np.stack([vx @ m, vy @ m], axis=-1) / m.sum()
 
-    @property
+    @cached_property
     def head(self):
         """The head end s = 0 (front of link 1), shape (len(t), 2), m."""
         h = self.body.h
@@ -128,14 +129,15 @@ class SimulationResult:
         idx = np.clip(np.rint((times - self.t[0]) / (self.t[1] - self.t[0])).astype(int), 0,
                       len(self.t) - 1)
         h = self.body.h
+        heads, coms = self.head, self.com
         out = np.empty((len(idx), self.body.n_links + 1, 2))
         for j, i in enumerate(idx):
             ph = self.phi[i]
-            head = self.head[i]
+            head = heads[i]
             pts = head + np.concatenate([[[0.0, 0.0]], np.cumsum(
                 h * np.stack([np.cos(ph), np.sin(ph)], -1), axis=0)])
             if frame != "lab":
-                pts = pts - self.com[i]
+                pts = pts - coms[i]
             out[j] = pts
         if frame == "aligned":
             k = min(self.samples_per_period, len(self.t) - 1)
@@ -193,6 +195,19 @@ class SimulationResult:
             return float(self.t[0])
         last = outside[-1]
         return float(self.t[last + 1]) if last + 1 < len(self.t) else float("nan")
+
+    def turning_rate(self):
+        """Rate of turning (rad/s, positive counter-clockwise, i.e. to the swimmer's left).
+
+        The angle between the mass centre's displacements over the last two activation
+        periods, divided by the period (NaN if the run is shorter than two periods).
+        """
+        k = self.samples_per_period
+        if len(self.t) <= 2 * k:
+            return float("nan")
+        X = self.com
+        d1, d0 = X[-1] - X[-1 - k], X[-1 - k] - X[-1 - 2 * k]
+        return float(np.angle(complex(*d1) / complex(*d0)) / self.period)
 
     @property
     def heading(self):

@@ -93,11 +93,19 @@ def test_environment_is_pinned_exactly():
     assert "-r environment.txt" in (ROOT / "requirements.txt").read_text()
 
 
-def test_bootstrap_stamp_tracks_environment_files():
-    # the stamp is a hash of environment.txt + pyproject.toml + Python version: a change in
-    # either triggers a reinstall; the same files do not
-    assert _bootstrap._environment_hash() == _bootstrap._environment_hash()
-    assert len(_bootstrap._environment_hash()) == 64
+def test_bootstrap_stamp_tracks_environment_files(tmp_path, monkeypatch):
+    # the stamp is a hash of environment.txt + pyproject.toml (+ the Python version): a change in
+    # either file triggers a reinstall, the same contents do not
+    (tmp_path / "environment.txt").write_text("numpy==2.2.6\n")
+    (tmp_path / "pyproject.toml").write_text("[project]\nname = 'x'\n")
+    monkeypatch.setattr(_bootstrap, "ROOT", str(tmp_path))
+    first = _bootstrap._environment_hash()
+    assert _bootstrap._environment_hash() == first
+    (tmp_path / "environment.txt").write_text("numpy==2.2.5\n")
+    second = _bootstrap._environment_hash()
+    assert second != first
+    (tmp_path / "pyproject.toml").write_text("[project]\nname = 'y'\n")
+    assert _bootstrap._environment_hash() not in (first, second)
 
 
 def test_failed_notebook_reports_name_cell_and_error(tmp_path):

@@ -183,12 +183,7 @@ def test_mas_converges_in_n_links():
 
 def test_zero_mean_curvature_swims_straight_and_turns_are_symmetric():
     def turning_rate(kbar):
-        res = anguilla.simulate(n_links=20, t_end=5.0, mean_curvature=kbar)
-        k = res.samples_per_period
-        X = res.com
-        d1 = X[-1] - X[-1 - k]
-        d0 = X[-1 - k] - X[-1 - 2 * k]
-        return np.angle(complex(*d1) / complex(*d0)) / res.period  # rad/s
+        return anguilla.simulate(n_links=20, t_end=5.0, mean_curvature=kbar).turning_rate()
 
     straight = turning_rate(0.0)
     left, right = turning_rate(2.0), turning_rate(-2.0)
