@@ -109,6 +109,39 @@ def joint_torque(psi, psi_t, f_right, f_left, *, h, w, nu, gamma=0.0):
     return JointTorque(torque, lead, np.abs(psi) > np.pi - 2 * beta, eR, eL, LR, LL)
 
 
+def joint_geometry(psi, h, w):
+    """Points of the link/muscle joint of Fig. 5 at joint angle psi (rad), for drawing (m).
+
+    The joint is at the origin and the two links of length h make angles -psi/2 and +psi/2 with
+    the x-axis. Each carries at its midpoint arms of length w along its normal +-n; the element
+    "R" joins the +n tips, so that for psi > 0 (counter-clockwise bending) it is the inner,
+    shortening one, as the extensions (39) say (a positive kappa needs f_R > f_L in (42)). Returns a dict of (2,) or (2, 2) arrays:
+    ``joint``, ``link1`` and ``link2`` (end points), ``arm1_R``, ``arm1_L``, ``arm2_R``,
+    ``arm2_L`` (midpoint to tip) and the elements ``element_R``, ``element_L`` (tip to tip).
+    Their lengths are h (1 + eps_R), h (1 + eps_L) (39), and their distances from the joint the
+    moment arms (40); past psi = pi - 2 beta the outer element passes to the other side of the
+    joint (Fig. 5d). If w > h/2 the inner tips meet first, at psi = 2 beta (eps = -1): beyond it
+    the model has no meaning.
+    """
+    psi = validation.real("psi", psi, -np.pi, np.pi)
+    h = validation.real("h", h, 0.0, low_open=True)
+    w = validation.real("w", w, 0.0, low_open=True)
+    c, s = np.cos(psi / 2), np.sin(psi / 2)
+    t1, t2 = np.array([c, -s]), np.array([c, s])
+    n1, n2 = np.array([s, c]), np.array([-s, c])
+    m1, m2 = -0.5 * h * t1, 0.5 * h * t2
+    o = np.zeros(2)
+    return {
+        "joint": o,
+        "link1": np.array([-h * t1, o]),
+        "link2": np.array([o, h * t2]),
+        "arm1_R": np.array([m1, m1 + w * n1]), "arm2_R": np.array([m2, m2 + w * n2]),
+        "arm1_L": np.array([m1, m1 - w * n1]), "arm2_L": np.array([m2, m2 - w * n2]),
+        "element_R": np.array([m1 + w * n1, m2 + w * n2]),
+        "element_L": np.array([m1 - w * n1, m2 - w * n2]),
+    }
+
+
 def rod_parameters(f_right, f_left, *, h, w, nu, gamma=0.0):
     """EI, kappa and delta of the rod that the link model is, eq. (42) (softening included)."""
     fR = validation.real_array("f_right", f_right, 0.0)
@@ -188,8 +221,8 @@ class MuscleActivation:
     Bursts at ``burst_frequency`` travel head -> tail at u = f l / wavelengths; the right side's
     activity at s is the periodic steady state of the cascade driven by spikes at times
     t_k + s/u, the left side's half a period later. kappa = gain * (A_R - A_L) / b(s), with
-    gain = 4 alpha^2 F / (pi E) (m): pass it directly, or ``amplitude`` to scale the curvature's
-    peak at the head to that of the intrinsic sine of amplitude B (a convenience of ours).
+    gain = 4 alpha^2 F / (pi E) (m): pass it directly, or ``amplitude`` to choose the gain whose
+    intrinsic shape (anguilla.intrinsic) has lateral half-amplitude B, as Fig. 7 scales it.
 
     Parameters
     ----------
@@ -200,7 +233,8 @@ class MuscleActivation:
     gain : float, optional
         4 alpha^2 F / (pi E), m (with b in m this gives kappa in 1/m).
     amplitude : float, optional
-        Instead of ``gain``: B (m) of the intrinsic sine whose peak curvature the head should reach.
+        Instead of ``gain``: B (m), the lateral half-amplitude of the intrinsic shape of
+        kappa(s, 0) along one wavelength of the body.
     width : callable or float
         b(s), m (default 0.01: a uniform 1 cm rod).
     asymmetry : float
@@ -224,16 +258,36 @@ class MuscleActivation:
         if gain is not None:
             self.gain = validation.real("gain", gain, 0.0, low_open=True)
         else:
-            from anguilla import activation as act
+            self.gain = self._gain_for_amplitude(validation.real(
+                "amplitude", amplitude, 0.0, self.length / self.wavelengths / 4, low_open=True,
+                high_open=True))
 
-            B = validation.real("amplitude", amplitude, 0.0, self.length / self.wavelengths / 4,
-                                low_open=True, high_open=True)
-            target = np.max(np.abs(act.SineCurvature(B, self.length, self.wavelengths).intrinsic(
-                np.linspace(0, self.length / self.wavelengths, 2001))))
-            self.gain = 1.0
-            t = np.linspace(0, self.period, 400, endpoint=False)
-            peak = np.max(np.abs(self._raw(np.zeros(1), t)[0]))  # max |A_R - A_L| at the head
-            self.gain = target * self._b(np.zeros(1))[0] / peak
+    def _gain_for_amplitude(self, B):
+        """The gain whose intrinsic shape at t = 0 has lateral half-amplitude B (m)."""
+        from scipy import optimize
+
+        from anguilla import intrinsic
+
+        lw = self.length / self.wavelengths
+        xi = np.linspace(0.0, lw, 8001)
+        base = self._raw(xi, np.zeros_like(xi))[0] / self._b(xi)  # kappa / gain over one period
+
+        def half_amplitude(g):
+            return intrinsic.shape_from_curvature(g * base, lw, points=xi.size).amplitude
+
+        # start from the small-amplitude estimate (y0'' = kappa: peak curvature B (2 pi / l)^2)
+        # and grow the gain until the shape is wide enough; B(gain) rises until the shape curls
+        lo, a_lo = 0.0, 0.0
+        hi = B * (2 * np.pi / lw) ** 2 / max(float(np.max(np.abs(base))), 1e-300)
+        a_hi = half_amplitude(hi)
+        while a_hi < B:
+            if a_hi <= a_lo:
+                raise ValueError(f"amplitude = {B!r} is out of range for this activation: allowed "
+                                 f"(0, {a_lo:.4g}) m (larger gains curl the shape over itself)")
+            lo, a_lo = hi, a_hi
+            hi *= 1.25
+            a_hi = half_amplitude(hi)
+        return optimize.brentq(lambda g: half_amplitude(g) - B, lo, hi, xtol=1e-14 * hi, rtol=1e-12)
 
     def _b(self, s):
         w = self._width
@@ -266,3 +320,52 @@ class MuscleActivation:
             return self.gain * diff / b, self.gain * rate / b
 
         return evaluate
+
+    def spike_positions(self):
+        """Where the spikes of one period sit in the wave variable xi = s - u t, m: (right, left).
+
+        The activity at (s, t) is driven by the spikes at times t - s/u, so a spike at t_k of the
+        head's burst train sits at xi = -u t_k (mod one wavelength); the left side's half a
+        period later. This is the motoneuron panel of Fig. 6.
+        """
+        lw = self.length / self.wavelengths
+        right = np.mod(-self.wave_speed * self.spikes, lw)
+        return np.sort(right), np.sort(np.mod(right + 0.5 * lw, lw))
+
+    def curvature_lag(self, points=4000):
+        """How far the curvature's maximum lags the midpoint of the right side's burst (s).
+
+        Measured at the head over one period; a positive lag means the curvature peaks after
+        mid-burst (Sect. 3.2: "curvature maxima slightly lag burst midpoints").
+        """
+        t = np.arange(points) * self.period / points
+        kappa = self(np.zeros_like(t), t)
+        mid = 0.5 * (self.spikes[0] + self.spikes[-1])
+        return float(np.mod(t[int(np.argmax(kappa))] - mid + 0.5 * self.period, self.period)
+                     - 0.5 * self.period)
+
+
+def softening_fraction(kappa, width, link_length, muscle_arm=1.0):
+    """The relative loss of bending stiffness to co-activation, h^2 |kappa| / (4 alpha b) (-).
+
+    From (42) with (43), (47) and non-overlapping left/right activity (58), f_R + f_L =
+    |f_R - f_L|: EI -> EI (1 - h^2 |kappa| / (4 alpha b)); in the paper's notation
+    E -> E - h^2 |kappa_sin| / (4 alpha b^2) with kappa_sin = E b kappa (59). The fraction does
+    not depend on E at a given curvature; at a given activation (kappa_sin fixed) it falls as 1/E.
+
+    Parameters
+    ----------
+    kappa : array_like
+        Preferred curvature, 1/m.
+    width : array_like
+        b, the width semi-axis, m.
+    link_length : float
+        h = l / N, m.
+    muscle_arm : float
+        alpha in (0, 1], w = alpha b (43).
+    """
+    kappa = validation.real_array("kappa", kappa)
+    b = validation.real_array("width", width, 0.0, low_open=True)
+    h = validation.real("link_length", link_length, 0.0, low_open=True)
+    alpha = validation.real("muscle_arm", muscle_arm, 0.0, 1.0, low_open=True)
+    return h**2 * np.abs(kappa) / (4.0 * alpha * b)

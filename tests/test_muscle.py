@@ -98,3 +98,41 @@ def test_calcium_activation_swims_forward_in_the_simulator():
 def test_bad_input_raises_clear_errors(kwargs, match):
     with pytest.raises(ValueError, match=match):
         muscle.MuscleActivation(**kwargs)
+
+
+def test_spike_positions_and_lag():
+    act = muscle.MuscleActivation(spike_rate=20.0, duty_cycle=0.4, gain=0.001)
+    right, left = act.spike_positions()
+    assert right.size == left.size == 4
+    np.testing.assert_allclose(np.sort(np.mod(right + 0.1, 0.2)), left, atol=1e-12)  # half a body
+    # the curvature peaks after mid-burst, within the period
+    assert 0 < act.curvature_lag() < act.period / 2
+
+
+def test_softening_fraction():
+    f = muscle.softening_fraction([10.0, -20.0], 0.01, 0.005, muscle_arm=0.5)
+    np.testing.assert_allclose(f, 0.005**2 * np.array([10.0, 20.0]) / (4 * 0.5 * 0.01))
+    # it equals the relative loss of EI in (42) for non-overlapping activity (f_R + f_L = |f_R - f_L|)
+    h, w, nu = 0.005, 0.01, 3.0
+    EI0 = 2 * nu * w**2
+    fR, fL = 0.2, 0.0
+    EI, kappa, _ = muscle.rod_parameters(fR, fL, h=h, w=w, nu=nu)
+    # kappa of (42) without softening is (fR - fL) / (2 nu w)
+    assert 1 - EI / EI0 == pytest.approx(float(muscle.softening_fraction((fR - fL) / (2 * nu * w), w, h)))
+    with pytest.raises(ValueError, match="width = 0.0"):
+        muscle.softening_fraction(1.0, 0.0, 0.005)
+
+
+@pytest.mark.parametrize("psi", [0.0, 0.4, -1.1, 1.3])  # both elements of positive length
+def test_drawn_geometry_has_the_extensions_and_moment_arms_of_eqs_39_40(psi):
+    h, w = 0.01, 0.006
+    g = muscle.joint_geometry(psi, h, w)
+    eR, eL = muscle.extensions(psi, h, w)
+    LR, LL = muscle.moment_arms(psi, h, w)
+    for el, eps, arm in (("element_R", eR, LR), ("element_L", eL, LL)):
+        a, b = g[el]
+        assert np.linalg.norm(b - a) == pytest.approx(h * (1 + eps), abs=1e-15)
+        # distance of the element's line from the joint
+        u, v = b - a, -a
+        d = abs(u[0] * v[1] - u[1] * v[0]) / np.linalg.norm(u)
+        assert d == pytest.approx(abs(arm), abs=1e-15)
