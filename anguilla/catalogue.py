@@ -33,6 +33,13 @@ NOTEBOOKS = (
         runtime="25 s",
     ),
     Notebook(
+        file="3-discretisation-and-muscle-activation.ipynb",
+        section="3.1-3.4",
+        figures="Figs. 5, 6, 7; joint torque vs (41); softening size (59); linearised model (54); calcium-driven swim",
+        title="Discretisation, muscles and calcium-driven curvature",
+        runtime="20 s",
+    ),
+    Notebook(
         file="4.1-prescribed-shapes.ipynb",
         section="4.1",
         figures="Fig. 8 (prescribed sine, sine of curvature, square wave of curvature)",

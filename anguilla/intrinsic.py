@@ -14,8 +14,8 @@ half-amplitude B, one period per body length l:
   sinusoid" of Sect. 4, :class:`anguilla.activation.SineCurvature`);
 - ``"calcium"``: the Hill-type activation of motoneuron bursts through the calcium cascade
   (44)-(48), :class:`anguilla.muscle.MuscleActivation` (spike rate, duty cycle as parameters);
-- ``"sine-of-curvature"``: kappa = K sin(2 pi xi / l);
-- ``"square-wave"``: kappa = K sign(sin(2 pi xi / l)).
+- ``"sine-of-curvature"``: kappa = -K sin(2 pi xi / l);
+- ``"square-wave"``: kappa = -K sign(sin(2 pi xi / l)).
 
 SI units: lengths in m, curvature in 1/m, angles in rad.
 """
@@ -127,4 +127,6 @@ def family_curvature(family, amplitude, length=0.2, **muscle_options):
     from anguilla import prescribed
 
     profile = prescribed.Profile(family, amplitude, length)
-    return lambda xi: profile(np.asarray(xi, float))[1]
+    # mirrored (y0 -> -y0: the same shape) so that every family has the sine's phase, kappa < 0
+    # on the first half period, and Fig. 7's rows can be laid over each other
+    return lambda xi: -profile(np.asarray(xi, float))[1]

@@ -26,6 +26,11 @@ QUICK = {
         {"wave_moduli": [0.5], "melnikov_moduli": [0.2, 0.95], "dps": 30, "n_points": 50},
         ["k =  0.5: period 4K", "  0.2 |", " 0.95 |"],
     ),
+    "3-discretisation-and-muscle-activation.ipynb": (
+        {"spike_rates": [20.0, 60.0], "softening_links": [10, 30], "softening_moduli_MPa": [0.7, 1.4], "n_modes": 3,
+         "mode_links": [12, 24], "swim_links": 12, "swim_time": 2.0},
+        ["            20.0 |            4 |", "N =   30", "between N = 12 and 24"],
+    ),
     "4.1-prescribed-shapes.ipynb": (
         {"shapes": ["sine", "square-wave"], "b_over_lambda": [0.1, 0.2], "n_links": 12, "t_end": 3.0,
          "max_workers": 1, "data_dir": None},
