@@ -151,6 +151,43 @@ def rod_parameters(f_right, f_left, *, h, w, nu, gamma=0.0):
     return EI, kappa, 2 * gamma * w**2
 
 
+def area_scaled_parameters(f_right_density, f_left_density, *, muscle_arm, height, width,
+                           stiffness_density, h=0.0):
+    """(42) with the area scaling (43): EI (N m^2) and kappa (1/m) of a joint, softening included.
+
+    (43): w = alpha b, f_{R,L} = alpha a b fbar_{R,L}, nu = alpha a b nubar, with the force and
+    stiffness densities fbar (N/m^2; fbar = A Fbar by (47)) and nubar (N/m^2). As h -> 0 this tends
+    to the continuum limits (48), EI = 2 alpha^3 nubar a b^3 and kappa = (fbar_R - fbar_L) /
+    (2 alpha nubar b); with I = pi a b^3 / 4, E = 8 alpha^3 nubar / pi. (The damping of (43) does
+    not balance dimensionally and is read as in anguilla.body.)
+
+    Parameters
+    ----------
+    f_right_density, f_left_density : array_like
+        fbar_R, fbar_L, N/m^2 (>= 0).
+    muscle_arm : float
+        alpha in (0, 1].
+    height, width : float
+        The semi-axes a and b of the section, m.
+    stiffness_density : float
+        nubar, N/m^2.
+    h : float
+        Link length, m (0: the continuum limit (48)).
+    """
+    fR = validation.real_array("f_right_density", f_right_density, 0.0)
+    fL = validation.real_array("f_left_density", f_left_density, 0.0)
+    alpha = validation.real("muscle_arm", muscle_arm, 0.0, 1.0, low_open=True)
+    a = validation.real("height", height, 0.0, low_open=True)
+    b = validation.real("width", width, 0.0, low_open=True)
+    nubar = validation.real("stiffness_density", stiffness_density, 0.0, low_open=True)
+    h = validation.real("h", h, 0.0)
+    scale = alpha * a * b
+    if h == 0.0:
+        return 2 * alpha**3 * nubar * a * b**3 + 0 * fR, (fR - fL) / (2 * alpha * nubar * b)
+    EI, kappa, _ = rod_parameters(scale * fR, scale * fL, h=h, w=alpha * b, nu=scale * nubar)
+    return EI, kappa
+
+
 # ---------------------------------------------------------------------------------------------
 # the activation cascade (44)-(46)
 # ---------------------------------------------------------------------------------------------

@@ -136,3 +136,20 @@ def test_drawn_geometry_has_the_extensions_and_moment_arms_of_eqs_39_40(psi):
         u, v = b - a, -a
         d = abs(u[0] * v[1] - u[1] * v[0]) / np.linalg.norm(u)
         assert d == pytest.approx(abs(arm), abs=1e-15)
+
+
+def test_area_scaling_43_tends_to_the_continuum_limits_48():
+    alpha, a, b, nubar = 0.8, 0.012, 0.01, 2.0e5
+    fR, fL = 3.0e3, 1.0e3
+    EI0, k0 = muscle.area_scaled_parameters(fR, fL, muscle_arm=alpha, height=a, width=b, stiffness_density=nubar)
+    assert EI0 == pytest.approx(2 * alpha**3 * nubar * a * b**3)
+    assert k0 == pytest.approx((fR - fL) / (2 * alpha * nubar * b))
+    # E = 8 alpha^3 nubar / pi with I = pi a b^3 / 4
+    assert EI0 == pytest.approx(8 * alpha**3 * nubar / np.pi * np.pi * a * b**3 / 4)
+    errs = []
+    for h in (0.004, 0.002):
+        EI, k = muscle.area_scaled_parameters(fR, fL, muscle_arm=alpha, height=a, width=b,
+                                              stiffness_density=nubar, h=h)
+        errs.append(abs(EI / EI0 - 1))
+        assert EI < EI0 and k > k0  # softening: less stiffness, more curvature
+    assert errs[0] / errs[1] == pytest.approx(4.0, rel=1e-9)  # the softening term is O(h^2)
