@@ -140,8 +140,10 @@ def free_frequencies(n_modes, *, bending_stiffness, mass_per_length, inertia_per
     def f(w):
         return _free_determinant(w, EI, rhoA, rhoI, length)
 
-    # rotary inertia only lowers the frequencies: scan from below the first Euler-Bernoulli root
-    grid = np.linspace(3.0, np.pi * (n_modes + 1.5), 400 * (n_modes + 1)) ** 2 * c
+    # rotary inertia only lowers the frequencies, by as much as it likes for a thick beam: scan
+    # from far below the first Euler-Bernoulli root (beta l = 4.73), staying clear of the
+    # double root omega = 0 of the rigid motions
+    grid = np.linspace(0.5, np.pi * (n_modes + 1.5), 400 * (n_modes + 1)) ** 2 * c
     vals = np.array([f(w) for w in grid])
     roots = [optimize.brentq(f, grid[i], grid[i + 1], xtol=1e-13 * grid[i + 1])
              for i in np.flatnonzero(np.sign(vals[1:]) != np.sign(vals[:-1]))]

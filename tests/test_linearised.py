@@ -37,6 +37,12 @@ def test_free_free_euler_bernoulli_roots():
     wr = linearised.free_frequencies(4, bending_stiffness=EI, mass_per_length=RHO_A,
                                      inertia_per_length=RHO_I, length=0.2)
     assert np.all(wr < w)
+    # a thick beam (rho I / (rho A l^2) = 1): its lowest modes are far below Euler-Bernoulli's first
+    thick = linearised.free_frequencies(2, bending_stiffness=1.0, mass_per_length=1.0, inertia_per_length=1.0,
+                                        length=1.0)
+    assert thick[0] < 4.730040745**2 / 2
+    for wk in thick:  # each is a root of the boundary determinant
+        assert abs(linearised._free_determinant(wk, 1.0, 1.0, 1.0, 1.0)) < 1e-8
 
 
 def test_simulator_converges_to_the_beam_with_rotary_inertia():
