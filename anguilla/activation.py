@@ -230,12 +230,12 @@ def sine_activation(amplitude, body, *, variant="constant-curvature", wavelength
 def intrinsic_amplitude(curvature, length, t=0.0, points=4001):
     """Lateral half-amplitude (m) of the intrinsic shape of kappa(., t) along a body of ``length``.
 
-    Integrates kappa to the tangent angle (made zero-mean, i.e. the shape's mean direction along
-    x) and then to the centreline, as for Figs. 6-7, and returns half its lateral extent.
+    The shape of :func:`anguilla.intrinsic.shape_from_curvature` with the tangent angle made
+    zero-mean (the shape's mean direction along x), which also serves tapered rods, whose
+    curvature is not periodic along the body. For a periodic curvature the chord alignment of
+    Figs. 6-7 is exact instead (it differs by ~3e-4 relative for the B = 2.5 cm sine).
     """
-    s = np.linspace(0.0, validation.real("length", length, 0.0, low_open=True), points)
-    kappa = np.asarray(curvature(s, t), float)
-    phi = np.concatenate([[0.0], np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(s))])
-    phi -= np.mean(phi)
-    y = np.concatenate([[0.0], np.cumsum(0.5 * (np.sin(phi[1:]) + np.sin(phi[:-1])) * np.diff(s))])
-    return 0.5 * float(np.ptp(y))
+    from anguilla import intrinsic
+
+    return intrinsic.shape_from_curvature(lambda s: np.asarray(curvature(s, t), float), length,
+                                          points=points, align="mean").amplitude

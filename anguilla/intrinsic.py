@@ -60,7 +60,7 @@ def _cumulative_trapezoid(f, dx):
     return np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * dx)])
 
 
-def shape_from_curvature(curvature, length, *, points=4001):
+def shape_from_curvature(curvature, length, *, points=4001, align="chord"):
     """Integrate a preferred curvature to its tangent angle and intrinsic shape (Figs. 6-7).
 
     Parameters
@@ -73,6 +73,11 @@ def shape_from_curvature(curvature, length, *, points=4001):
     points : int
         Number of grid points (the trapezoid rule's error falls as 1/points^2; discontinuities
         of kappa, as in the square wave, only cost accuracy if they fall between grid points).
+    align : {"chord", "mean"}
+        How the body is turned: ``"chord"`` (default) puts the chord of the period along +x, so
+        that y0(x) of a periodic curvature is periodic in x; ``"mean"`` makes the tangent angle
+        zero-mean (the body's mean direction along x), a convention for curvatures that are not
+        periodic over ``length``, such as a tapered rod's (:func:`anguilla.activation.intrinsic_amplitude`).
 
     Returns
     -------
@@ -86,10 +91,14 @@ def shape_from_curvature(curvature, length, *, points=4001):
         raise ValueError(f"curvature has shape {kappa.shape}; it must have shape ({points},), "
                          "the grid np.linspace(0, length, points)")
     validation.real_array("curvature", kappa)
+    validation.choice("align", align, ("chord", "mean"))
     dx = xi[1] - xi[0]
     phi = _cumulative_trapezoid(kappa, dx)
-    # turn the body so that the chord of the period lies along +x
-    phi -= np.arctan2(_cumulative_trapezoid(np.sin(phi), dx)[-1], _cumulative_trapezoid(np.cos(phi), dx)[-1])
+    if align == "chord":
+        phi -= np.arctan2(_cumulative_trapezoid(np.sin(phi), dx)[-1],
+                          _cumulative_trapezoid(np.cos(phi), dx)[-1])
+    else:
+        phi -= np.mean(phi)
     x = _cumulative_trapezoid(np.cos(phi), dx)
     y = _cumulative_trapezoid(np.sin(phi), dx)
     y -= 0.5 * (y.max() + y.min())

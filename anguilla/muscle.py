@@ -115,8 +115,8 @@ def joint_geometry(psi, h, w):
     The joint is at the origin and the two links of length h make angles -psi/2 and +psi/2 with
     the x-axis. Each carries at its midpoint arms of length w along its normal +-n; the element
     "R" joins the +n tips, so that for psi > 0 (counter-clockwise bending) it is the inner,
-    shortening one, as the extensions (39) say (a positive kappa needs f_R > f_L in (42)). Returns a dict of (2,) or (2, 2) arrays:
-    ``joint``, ``link1`` and ``link2`` (end points), ``arm1_R``, ``arm1_L``, ``arm2_R``,
+    shortening one, as the extensions (39) say (a positive kappa needs f_R > f_L in (42)).
+    Returns a dict of (2,) or (2, 2) arrays: ``joint``, ``link1`` and ``link2`` (end points), ``arm1_R``, ``arm1_L``, ``arm2_R``,
     ``arm2_L`` (midpoint to tip) and the elements ``element_R``, ``element_L`` (tip to tip).
     Their lengths are h (1 + eps_R), h (1 + eps_L) (39), and their distances from the joint the
     moment arms (40); past psi = pi - 2 beta the outer element passes to the other side of the
@@ -183,7 +183,8 @@ def area_scaled_parameters(f_right_density, f_left_density, *, muscle_arm, heigh
     h = validation.real("h", h, 0.0)
     scale = alpha * a * b
     if h == 0.0:
-        return 2 * alpha**3 * nubar * a * b**3 + 0 * fR, (fR - fL) / (2 * alpha * nubar * b)
+        kappa = (fR - fL) / (2 * alpha * nubar * b)
+        return np.full(np.shape(kappa), 2 * alpha**3 * nubar * a * b**3), kappa
     EI, kappa, _ = rod_parameters(scale * fR, scale * fL, h=h, w=alpha * b, nu=scale * nubar)
     return EI, kappa
 

@@ -28,7 +28,7 @@ from scipy import integrate
 
 from anguilla import activation as act
 from anguilla import body as bodymod
-from anguilla import rod, taylor, validation
+from anguilla import muscle, rod, taylor, validation
 
 __all__ = ["simulate", "SimulationResult", "SimulationError", "taylor_drag_law"]
 
@@ -461,7 +461,9 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
     if method != "sbdf2":
         return _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol,
                           make_result)
-    soft = (body.h**2 / (4.0 * muscle_arm * body.b_joints)) if softening else np.zeros(n_links - 1)
+    # the kernel multiplies this softening fraction per unit |kappa| by |kappa| at every step
+    soft = (muscle.softening_fraction(1.0, body.b_joints, body.h, muscle_arm) if softening
+            else np.zeros(n_links - 1))
     runner = _SBDF2(body, curvature, law, dt, soft)
     chunk = t_end if not until_converged else period
     t_all, q_all, v_all = [np.array([0.0])], [q0[None]], [v0[None]]

@@ -101,12 +101,24 @@ def test_bad_input_raises_clear_errors(kwargs, match):
 
 
 def test_spike_positions_and_lag():
-    act = muscle.MuscleActivation(spike_rate=20.0, duty_cycle=0.4, gain=0.001)
+    l, duty, f, rate = 0.2, 0.4, 2.0, 20.0
+    act = muscle.MuscleActivation(l, spike_rate=rate, duty_cycle=duty, burst_frequency=f, gain=0.001)
     right, left = act.spike_positions()
-    assert right.size == left.size == 4
-    np.testing.assert_allclose(np.sort(np.mod(right + 0.1, 0.2)), left, atol=1e-12)  # half a body
-    # the curvature peaks after mid-burst, within the period
-    assert 0 < act.curvature_lag() < act.period / 2
+    # rate * duty / f spikes per burst; a burst starting at the head at t = 0 has travelled
+    # back along xi = s - u t, so at t = 0 its spikes fill [l - duty l, l) (one wavelength per
+    # body); the left side's fill the same length half a body earlier
+    assert right.size == left.size == round(rate * duty / f)
+    assert np.all((right > l - duty * l) & (right < l))
+    assert np.all((left > l / 2 - duty * l) & (left < l / 2))
+    np.testing.assert_allclose(np.diff(right), duty * l / right.size, rtol=1e-12)  # evenly spaced
+    # the curvature peaks after mid-burst, within the period, and the lag is the same along the body
+    lag = act.curvature_lag()
+    assert 0 < lag < act.period / 2
+    t = np.arange(4000) * act.period / 4000
+    s = 0.13
+    k = act(np.full_like(t, s), t)
+    assert np.mod(t[np.argmax(k)] - s / act.wave_speed - 0.5 * (act.spikes[0] + act.spikes[-1]),
+                  act.period) == pytest.approx(lag, abs=2 * act.period / 4000)
 
 
 def test_softening_fraction():
