@@ -23,7 +23,7 @@ that old interpreters cannot parse.)
 """
 import importlib
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 _SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
                "paper", "body", "activation", "rod", "simulation", "muscle", "prescribed",

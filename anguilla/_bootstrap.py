@@ -117,6 +117,10 @@ def ensure_environment():
          "--display-name", "Python 3 (anguilla)"],
         "registering the 'python3' Jupyter kernel of .venv",
     )
+    _run(
+        [python, "-c", "from anguilla import simulation; simulation.warm_up()"],
+        "compiling the simulator's kernels into numba's cache (once, about 10 s)",
+    )
     with open(STAMP, "w") as handle:
         handle.write(wanted + "\n")
     return python

@@ -224,23 +224,81 @@ def kappa_at(kappa, t, s_joints, grid0, grid1, period_length, wave_speed, scale,
 
 
 @njit(cache=True)
-def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, sample_every,
-        q_start, v_start, q_prev, v_prev, has_prev, t0, kappa_table, s_joints, grid0, grid1,
-        period_length, wave_speed, scale, mean, soft, t_out, q_out, v_out):
-    """March n_steps of SBDF2 from (q_start, v_start) at time t0; sample every k steps.
+def kappa_from_table(kappa, t, table, rate, table_t0, table_dt):
+    """kappa at time t by cubic Hermite interpolation in time of a table of kappa and its rate.
 
-    With ``has_prev`` the previous step's state (q_prev, v_prev) continues the BDF2 history;
-    otherwise the first step is BDF1. The preferred curvature at the joints is interpolated from
-    the kappa0 grid (grid0, grid1; see :func:`kappa_at`) if grid0 is not empty, else read from
-    kappa_table[j] at time t0 + j dt. Writes the sampled reduced states (x1, y1, phi...) into
-    q_out and v_out, the start state first; returns the number of samples written, a status
-    (0 ok, 1 non-finite state, 2 softened stiffness not positive) and the last two states.
+    Row j of ``table`` / ``rate`` holds kappa / d kappa/dt at the joints at table_t0 + j table_dt.
+    """
+    x = (t - table_t0) / table_dt
+    rows = table.shape[0]
+    i0 = int(x)
+    if i0 < 0:
+        i0 = 0
+    if i0 > rows - 2:
+        i0 = rows - 2
+    u = x - i0
+    u2 = u * u
+    u3 = u2 * u
+    c0 = 2 * u3 - 3 * u2 + 1
+    c1 = (u3 - 2 * u2 + u) * table_dt
+    c2 = -2 * u3 + 3 * u2
+    c3 = (u3 - u2) * table_dt
+    for j in range(kappa.shape[0]):
+        kappa[j] = (c0 * table[i0, j] + c1 * rate[i0, j] + c2 * table[i0 + 1, j]
+                    + c3 * rate[i0 + 1, j])
+
+
+# Local error estimate (see run): |LTE| ~ ERROR_CONSTANT |y_{n+1} - P(t_{n+1})|, P the quadratic
+# through the last three accepted states. For BDF2 with constant steps the corrector's error is
+# (2/9) h^3 y''' and the predictor's h^3 y''' (opposite signs), so the ratio is (2/9) / (1 + 2/9)
+# = 2/11; the explicit (extrapolated) part of SBDF2 adds local errors of the same order, so this
+# is the leading local error up to a factor of order one. The default tolerance is therefore
+# calibrated by measurement (notebooks/4.2-code-verification.ipynb, accuracy map).
+ERROR_CONSTANT = 2.0 / 11.0
+SAFETY = 0.9
+MAX_GROWTH = 2.0  # variable-step BDF2 is zero-stable for step ratios below 1 + sqrt(2)
+MIN_SHRINK = 0.2
+
+
+@njit(cache=True)
+def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, t_stop, step, adaptive, tol,
+        max_step, min_step, weights, hist_t, hist_q, hist_v, n_hist, kappa_table, kappa_rate,
+        table_t0, table_dt, s_joints, grid0, grid1, period_length, wave_speed, scale, mean, soft,
+        sample_t, t_out, q_out, v_out, stats):
+    """March SBDF2 from the newest history state until t_stop; sample at the times ``sample_t``.
+
+    Variable-step SBDF2 (IMEX; the coefficients of variable-step BDF2, e.g. Wang & Ruuth 2008):
+    with the step ratio w = k_n / k_{n-1},
+    (1 + 2w)/(1 + w) y_{n+1} - (1 + w) y_n + w^2/(1 + w) y_{n-1} = k_n f(y_{n+1}),
+    the internal moments implicit and everything else at the extrapolated state
+    y* = (1 + w) y_n - w y_{n-1}; for w = 1 this is the fixed-step scheme of the module
+    docstring. The first step of a run is IMEX Euler.
+
+    History: hist_t[0], hist_q[0], hist_v[0] is the newest accepted state, then the older two;
+    n_hist[0] (1..3) says how many are valid. They are updated in place, so a later call
+    continues the run. The local error estimate is the difference of the new state from the
+    quadratic predictor through the history, times ERROR_CONSTANT, in the RMS norm weighted by
+    ``weights`` * tol (so 1 means "at the tolerance"). ``adaptive``: a step whose estimate is
+    above 1 (or not finite) is rejected and retried smaller; the next step is k (0.9 / err)^(1/3),
+    within [0.2, 2] k and at most max_step. Otherwise every step is ``step`` and the estimate is
+    only recorded. The last step may pass t_stop: samples are interpolated (cubic Hermite in the
+    positions with the rates as slopes, quadratic in the rates).
+
+    The preferred curvature at the joints is interpolated from the kappa0 grid (grid0, grid1; see
+    :func:`kappa_at`) if grid0 is not empty, else from the time table (:func:`kappa_from_table`).
 
     ``soft`` (one entry per joint, zero without softening) is h^2 / (4 alpha b) of the softening
     terms (42), see anguilla.simulation: EI -> EI (1 - soft |kappa|) and kappa -> kappa / (1 -
     soft |kappa|), which leaves the active moment EI kappa unchanged.
+
+    ``stats`` (updated in place): [accepted steps, rejected steps, smallest accepted step, largest
+    accepted step, largest estimate, sum of estimates, start time of the fixed-step count].
+
+    Returns (samples written, status, proposed next step); status 0 ok, 1 non-finite state
+    (fixed step) or a step below min_step (adaptive), 2 softened stiffness not positive.
     """
-    n = q_start.shape[0] - 2
+    n = hist_q.shape[1] - 2
+    m = n + 2
     size = 3 * n - 2
     band = np.zeros((size, 2 * BANDS + 1))
     rhs = np.zeros(size)
@@ -258,15 +316,12 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
     rx = np.zeros(n)
     ry = np.zeros(n)
     zero = np.zeros(max(n - 1, 1))
-    q = q_start.copy()
-    v = v_start.copy()
-    qo = q_prev.copy()
-    vo = v_prev.copy()
-    qs = np.zeros(n + 2)
-    vs = np.zeros(n + 2)
-    hv = np.zeros(n + 2)
-    hq = np.zeros(n + 2)
-    nv = np.zeros(n + 2)
+    qs = np.zeros(m)
+    vs = np.zeros(m)
+    hv = np.zeros(m)
+    hq = np.zeros(m)
+    nq = np.zeros(m)
+    nv = np.zeros(m)
     nphid = np.zeros(n)
     use_grid = grid0.shape[0] > 0
     softening = False
@@ -275,26 +330,37 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
             softening = True
     EIs = EI.copy()
     kap = np.zeros(n - 1)
-    t_out[0] = t0
-    q_out[0, :] = q
-    v_out[0, :] = v
-    k = 1
-    for step in range(n_steps):
-        first = step == 0 and not has_prev
-        if first:
-            c = dt
-            for i in range(n + 2):
-                qs[i] = q[i]
-                vs[i] = v[i]
-                hv[i] = v[i]
-                hq[i] = q[i]
+    k = step
+    n_samples = 0
+    next_sample = 0
+    while next_sample < sample_t.shape[0] and sample_t[next_sample] <= hist_t[0]:
+        next_sample += 1
+    # go on until t_stop is reached (to round-off) and every requested sample is written
+    while next_sample < sample_t.shape[0] or hist_t[0] < t_stop - 1e-9 * k:
+        if adaptive:
+            t_new = hist_t[0] + k
         else:
-            c = 2.0 * dt / 3.0
-            for i in range(n + 2):
-                qs[i] = 2.0 * q[i] - qo[i]
-                vs[i] = 2.0 * v[i] - vo[i]
-                hv[i] = (4.0 * v[i] - vo[i]) / 3.0
-                hq[i] = (4.0 * q[i] - qo[i]) / 3.0
+            # count fixed steps from the run's start, so that sample times stay exact multiples
+            t_new = stats[6] + (stats[0] + 1.0) * step
+            k = t_new - hist_t[0]
+        if n_hist[0] == 1:
+            c = k
+            for i in range(m):
+                qs[i] = hist_q[0, i]
+                vs[i] = hist_v[0, i]
+                hv[i] = hist_v[0, i]
+                hq[i] = hist_q[0, i]
+        else:
+            w = k / (hist_t[0] - hist_t[1])
+            a0 = (1.0 + 2.0 * w) / (1.0 + w)
+            a1 = (1.0 + w) / a0
+            a2 = -w * w / (1.0 + w) / a0
+            c = k / a0
+            for i in range(m):
+                qs[i] = (1.0 + w) * hist_q[0, i] - w * hist_q[1, i]
+                vs[i] = (1.0 + w) * hist_v[0, i] - w * hist_v[1, i]
+                hv[i] = a1 * hist_v[0, i] + a2 * hist_v[1, i]
+                hq[i] = a1 * hist_q[0, i] + a2 * hist_q[1, i]
         for i in range(n):
             sin_s[i] = np.sin(qs[i + 2])
             cos_s[i] = np.cos(qs[i + 2])
@@ -302,15 +368,14 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
             node_velocities(h, vs[0], vs[1], sin_s, cos_s, vs[2:], vxn, vyn)
             taylor_drag(vxn, vyn, sin_s, cos_s, radius, rho_f, mu, cn, wx, wy)
         if use_grid:
-            kappa_at(kappa, t0 + (step + 1) * dt, s_joints, grid0, grid1, period_length,
-                     wave_speed, scale, mean)
+            kappa_at(kappa, t_new, s_joints, grid0, grid1, period_length, wave_speed, scale, mean)
         else:
-            kappa[:] = kappa_table[step + 1]
+            kappa_from_table(kappa, t_new, kappa_table, kappa_rate, table_t0, table_dt)
         if softening:
             for j in range(n - 1):
                 factor = 1.0 - soft[j] * abs(kappa[j])
                 if factor <= 0.0:
-                    return k, 2, q, v, qo, vo
+                    return n_samples, 2, k
                 EIs[j] = EI[j] * factor
                 kap[j] = kappa[j] / factor
         else:
@@ -322,27 +387,98 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, dt, n_steps, 
         nv[0] = nvx
         nv[1] = nvy
         nv[2:] = nphid
-        ok = True
-        for i in range(n + 2):
-            # positions: BDF1 q' = q + dt v', BDF2 q' = (4 q - q_old)/3 + c v'
-            if first:
-                newq = q[i] + dt * nv[i]
+        finite = True
+        for i in range(m):
+            nq[i] = hq[i] + c * nv[i]
+            if not (np.isfinite(nq[i]) and np.isfinite(nv[i])):
+                finite = False
+        err = 0.0
+        if n_hist[0] == 3 and finite:
+            t0_ = hist_t[0]
+            t1_ = hist_t[1]
+            t2_ = hist_t[2]
+            l0 = (t_new - t1_) * (t_new - t2_) / ((t0_ - t1_) * (t0_ - t2_))
+            l1 = (t_new - t0_) * (t_new - t2_) / ((t1_ - t0_) * (t1_ - t2_))
+            l2 = (t_new - t0_) * (t_new - t1_) / ((t2_ - t0_) * (t2_ - t1_))
+            acc = 0.0
+            for i in range(m):
+                dq = nq[i] - (l0 * hist_q[0, i] + l1 * hist_q[1, i] + l2 * hist_q[2, i])
+                dv = nv[i] - (l0 * hist_v[0, i] + l1 * hist_v[1, i] + l2 * hist_v[2, i])
+                eq = dq / (tol * weights[i])
+                ev = dv / (tol * weights[m + i])
+                acc += eq * eq + ev * ev
+            err = ERROR_CONSTANT * np.sqrt(acc / (2.0 * m))
+            if not np.isfinite(err):
+                finite = False
+        if adaptive and (not finite or err > 1.0):
+            stats[1] += 1.0
+            if finite:
+                k *= max(MIN_SHRINK, SAFETY * err ** (-1.0 / 3.0))
             else:
-                newq = (4.0 * q[i] - qo[i]) / 3.0 + c * nv[i]
-            qo[i] = q[i]
-            vo[i] = v[i]
-            q[i] = newq
-            v[i] = nv[i]
-            if not (np.isfinite(newq) and np.isfinite(nv[i])):
-                ok = False
-        if not ok:
-            return k, 1, q, v, qo, vo
-        if (step + 1) % sample_every == 0:
-            t_out[k] = t0 + (step + 1) * dt
-            q_out[k, :] = q
-            v_out[k, :] = v
-            k += 1
-    return k, 0, q, v, qo, vo
+                k *= 0.25
+            if k < min_step:
+                return n_samples, 1, k
+            continue
+        if not finite:
+            return n_samples, 1, k
+        # accepted: the samples in (t_n, t_new], then shift the history
+        t_old = hist_t[0]
+        while next_sample < sample_t.shape[0] and sample_t[next_sample] <= t_new + 1e-9 * k:
+            ts = sample_t[next_sample]
+            row = n_samples
+            if abs(ts - t_new) <= 1e-9 * k:
+                for i in range(m):
+                    q_out[row, i] = nq[i]
+                    v_out[row, i] = nv[i]
+            else:
+                u = (ts - t_old) / k
+                u2 = u * u
+                u3 = u2 * u
+                c0 = 2 * u3 - 3 * u2 + 1
+                c1 = (u3 - 2 * u2 + u) * k
+                c2 = -2 * u3 + 3 * u2
+                c3 = (u3 - u2) * k
+                if n_hist[0] >= 2:
+                    tm = hist_t[1]
+                    b0 = (ts - t_old) * (ts - t_new) / ((tm - t_old) * (tm - t_new))
+                    b1 = (ts - tm) * (ts - t_new) / ((t_old - tm) * (t_old - t_new))
+                    b2 = (ts - tm) * (ts - t_old) / ((t_new - tm) * (t_new - t_old))
+                else:
+                    b0 = 0.0
+                    b1 = 1.0 - u
+                    b2 = u
+                for i in range(m):
+                    q_out[row, i] = (c0 * hist_q[0, i] + c1 * hist_v[0, i] + c2 * nq[i]
+                                     + c3 * nv[i])
+                    v_out[row, i] = b0 * hist_v[1, i] + b1 * hist_v[0, i] + b2 * nv[i]
+            t_out[row] = ts
+            n_samples += 1
+            next_sample += 1
+        for r in range(2, 0, -1):
+            hist_t[r] = hist_t[r - 1]
+            for i in range(m):
+                hist_q[r, i] = hist_q[r - 1, i]
+                hist_v[r, i] = hist_v[r - 1, i]
+        hist_t[0] = t_new
+        for i in range(m):
+            hist_q[0, i] = nq[i]
+            hist_v[0, i] = nv[i]
+        if n_hist[0] < 3:
+            n_hist[0] += 1
+        stats[0] += 1.0
+        if k < stats[2]:
+            stats[2] = k
+        if k > stats[3]:
+            stats[3] = k
+        if err > stats[4]:
+            stats[4] = err
+        stats[5] += err
+        if adaptive:
+            grow = MAX_GROWTH
+            if err > 0.0:
+                grow = min(MAX_GROWTH, max(MIN_SHRINK, SAFETY * err ** (-1.0 / 3.0)))
+            k = min(k * grow, max_step)
+    return n_samples, 0, k
 
 
 @njit(cache=True)
@@ -431,3 +567,54 @@ def run_prescribed(h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, p
             V_out[k, 1] = Vy
             k += 1
     return k
+
+
+@njit(cache=True)
+def rhs(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, y, kappa, out):
+    """y' = (v, a(q, v)) of the free rod in O(N): the accelerations of anguilla.rod.accelerations.
+
+    For the work-precision bench, which gives it to scipy's implicit solvers: the same banded
+    reduced solve as the SBDF2 step, with the mass matrix alone on the left (w_diag = J).
+    """
+    n = (y.shape[0] - 4) // 2
+    m = n + 2
+    phi = y[2:m]
+    v = y[m:]
+    phid = v[2:]
+    sin_p = np.sin(phi)
+    cos_p = np.cos(phi)
+    vx = np.zeros(n)
+    vy = np.zeros(n)
+    wx = np.zeros(n)
+    wy = np.zeros(n)
+    if fluid:
+        node_velocities(h, v[0], v[1], sin_p, cos_p, phid, vx, vy)
+        taylor_drag(vx, vy, sin_p, cos_p, radius, rho_f, mu, cn, wx, wy)
+    rphi = np.zeros(n)
+    for i in range(n - 1):
+        moment = EI[i] * ((phi[i + 1] - phi[i]) / h - kappa[i]) + delta[i] * (phid[i + 1] - phid[i]) / h
+        rphi[i] += moment
+        rphi[i + 1] -= moment
+    cx = np.zeros(max(n - 1, 1))
+    cy = np.zeros(max(n - 1, 1))
+    for i in range(n - 1):
+        w2a = phid[i] * phid[i]
+        w2b = phid[i + 1] * phid[i + 1]
+        cx[i] = -0.5 * h * (cos_p[i] * w2a + cos_p[i + 1] * w2b)
+        cy[i] = -0.5 * h * (sin_p[i] * w2a + sin_p[i + 1] * w2b)
+    rx = np.zeros(n)
+    ry = np.zeros(n)
+    for i in range(n):
+        rx[i] = h * wx[i]
+        ry[i] = h * wy[i]
+    band = np.zeros((3 * n - 2, 2 * BANDS + 1))
+    rhs_ = np.zeros(3 * n - 2)
+    ax, ay = reduced_solve(band, rhs_, sin_p, cos_p, h, mass, inertia.copy(), np.zeros(max(n - 1, 1)),
+                           rx, ry, rphi, cx, cy)
+    for i in range(m):
+        out[i] = v[i]
+    out[m] = ax
+    out[m + 1] = ay
+    for i in range(n):
+        out[m + 2 + i] = rphi[i]
+    return out

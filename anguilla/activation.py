@@ -1,4 +1,4 @@
-"""Preferred curvature kappa(s, t): the activation of the rod (Sects. 3.3, 4; NOTES.md).
+"""Preferred curvature kappa(s, t): the activation of the rod (Sects. 3.3, 4; docs/readings.md#preferred-curvature).
 
 The standard activation of Sect. 4 is the curvature kappa0 of the *intrinsic sine*: the sine
 y0 = B sin(2 pi x / lambda) whose one wavelength has arc length l (lambda from eq. 14), written

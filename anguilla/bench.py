@@ -2,8 +2,10 @@
 
 Prints one table. Rows: the base case (N = 40, B = 2.5 cm, 10 s of swimming) and N = 20 ... 320,
 each with the wall time (best of ``repeats``), the cost per simulated second, MAS and its error
-against a run at a quarter of the time step (the SBDF2 error falls as dt^2, so this is close to
-the dt -> 0 limit), and the speed-up over the baseline. The baseline, measured in the same
+against the same scheme with ten times smaller steps (close to the dt -> 0 limit), and the
+speed-up over the baseline. ``--work-precision`` (:func:`work_precision`) instead sets MAS error
+against wall time for the default, fixed steps, the locally adaptive step and scipy's implicit
+solvers. The baseline, measured in the same
 process, is the straightforward one: scipy's ``solve_ivp`` RK45 (rtol 1e-6) on the literal
 dense Appendix-B equations in numpy (:func:`anguilla.rod.accelerations_appendix_b`). The
 equations are stiff (internal damping gives eigenvalues near -1e5 1/s at N = 40), so RK45 needs
@@ -98,8 +100,8 @@ def run(sizes=(20, 40, 80, 160, 320), t_end=10.0, repeats=3, baseline_time=0.5,
     def say(text=""):
         print(text, file=stream, flush=True)
 
-    say(f"anguilla bench: base case B = 2.5 cm, {t_end:g} s simulated, SBDF2 dt = 0.5 ms "
-        f"(best of {repeats})")
+    say(f"anguilla bench: base case B = 2.5 cm, {t_end:g} s simulated, default time integration "
+        f"(extrapolated SBDF2) (best of {repeats})")
     first = first_call_seconds()
     say(f"first call in a fresh process (import + numba cache load + 10 ms run): {first:.2f} s")
     for n in (40, 160):
@@ -129,7 +131,7 @@ def run(sizes=(20, 40, 80, 160, 320), t_end=10.0, repeats=3, baseline_time=0.5,
     ref40 = None
     for n in sizes:
         wall, res = _best(lambda: simulation.simulate(n_links=n, t_end=t_end), repeats)
-        fine = simulation.simulate(n_links=n, t_end=t_end, dt=1.25e-4)
+        fine = simulation.simulate(n_links=n, t_end=t_end, coarse_step=1e-4)  # 10x smaller steps
         per_s = wall / t_end
         if n == 40:
             ref40 = per_s
@@ -146,6 +148,122 @@ def run(sizes=(20, 40, 80, 160, 320), t_end=10.0, repeats=3, baseline_time=0.5,
     if np.isfinite(base_mas):
         say(f"baseline MAS (N = 40): {base_mas:.5f}")
     say()
-    say("targets (issue 3): base case <= 0.3 s wall with MAS within 1e-3 of converged; cost per "
-        "simulated second ~linear in N up to 320; first call within a few seconds")
+    say("targets: base case <= 0.15 s wall with MAS within 1e-3 of the dt -> 0 limit; cost per "
+        "simulated second ~linear in N up to 320; first call in a new process <= 2 s")
+    return rows
+
+
+def _mas_of(t, q, body, period=0.5, wave_speed=0.4, interval=1e-3):
+    x, y = rod.positions(body.h, q[:, 0], q[:, 1], q[:, 2:])
+    X = np.stack([x @ body.mass, y @ body.mass], -1) / body.total_mass
+    k = int(round(period / interval))
+    return float(np.linalg.norm(X[-1] - X[-1 - k]) / (period * wave_speed))
+
+
+def scipy_run(method, rtol, amplitude=0.025, t_end=10.0, n_links=40):
+    """scipy ``solve_ivp`` (BDF, Radau, LSODA...) on the compiled O(N) right-hand side; the MAS.
+
+    The Jacobian is left to the solver (finite differences): in the reduced coordinates of
+    Appendix B it is dense, because the constraint forces couple every link to the head's
+    translation, so a banded Jacobian does not exist for this state vector.
+    """
+    from anguilla import _kernels
+
+    body = bodymod.make_body(n_links=n_links)
+    curv = activation.sine_activation(amplitude, body)
+    ev = curv.prepare(body.s_joints)
+    q0, v0 = simulation._initial_state(body, curv, None)
+    args = (body.h, body.mass, body.inertia, body.EI, body.delta, body.a_nodes, True, 1e3, 1e-3, 1.0)
+
+    def f(t, y):
+        return _kernels.rhs(*args, y, ev(t)[0], np.empty_like(y))
+
+    sol = integrate.solve_ivp(f, (0.0, t_end), np.concatenate([q0, v0]), method=method, rtol=rtol,
+                              atol=rtol * 1e-2, t_eval=np.arange(0.0, t_end + 5e-4, 1e-3))
+    if not sol.success:
+        return float("nan")
+    return _mas_of(sol.t, sol.y[: n_links + 2].T, body)
+
+
+def work_precision(cases=((0.025, "base case, B = 2.5 cm"), (0.039, "B = 3.9 cm")), t_end=10.0,
+                   repeats=3, stream=sys.stdout, figure="build/bench/work-precision.png",
+                   setups=None, scipy_setups=None):
+    """MAS error against wall time for the default, fixed-step, locally adaptive and scipy set-ups.
+
+    The reference is the default scheme with ten times smaller steps. Prints a
+    table per case and writes a log-log plot; returns the rows. Wall times are best of
+    ``repeats`` in this process (numba's compiled code warm).
+    """
+    import warnings
+
+    def say(text=""):
+        print(text, file=stream, flush=True)
+
+    if setups is None:
+        setups = ([("default", dict(coarse_step=k)) for k in (2e-3, 1e-3, 5e-4, 2.5e-4)]
+                  + [("fixed dt", dict(dt=dt)) for dt in (1e-3, 5e-4, 2.5e-4, 1.25e-4)]
+                  + [("adaptive rtol", dict(rtol=r)) for r in (1e-5, 1e-6, 1e-7)])
+    if scipy_setups is None:
+        scipy_setups = [(m, r) for m in ("BDF", "Radau", "LSODA") for r in (1e-4, 1e-6, 1e-8)]
+    rows = []
+    for amplitude, label in cases:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", simulation.AccuracyWarning)
+            limit = simulation.simulate(amplitude=amplitude, t_end=t_end, coarse_step=1e-4).mas
+            say(f"work-precision, {label}, {t_end:g} s of swimming; MAS limit {limit:.6f} "
+                f"(the default scheme with 10x smaller steps)")
+            head = f"{'set-up':>24} | {'wall (s)':>9} | {'MAS':>9} | {'rel. error':>10}"
+            say(head)
+            say("-" * len(head))
+            for name, kw in setups:
+                wall, res = _best(lambda: simulation.simulate(amplitude=amplitude, t_end=t_end, **kw),
+                                  repeats)
+                value = list(kw.values())[0]
+                rows.append(dict(case=label, family=name, setting=value, wall=wall, mas=res.mas,
+                                 error=abs(res.mas - limit) / limit))
+                say(f"{name + ' ' + format(value, 'g'):>24} | {wall:9.3f} | {res.mas:9.6f} | "
+                    f"{rows[-1]['error']:10.1e}")
+        for method, rtol in scipy_setups:
+            wall, mas = _best(lambda: scipy_run(method, rtol, amplitude, t_end), 1)
+            rows.append(dict(case=label, family=f"scipy {method}", setting=rtol, wall=wall, mas=mas,
+                             error=abs(mas - limit) / limit))
+            say(f"{'scipy ' + method + ' rtol ' + format(rtol, 'g'):>24} | {wall:9.3f} | {mas:9.6f} | "
+                f"{rows[-1]['error']:10.1e}")
+        say()
+    say("cheapest set-up with MAS error <= 1e-3, per family:")
+    for _, label in cases:
+        best = {}
+        for r in rows:
+            if r["case"] == label and r["error"] <= 1e-3:
+                fam = r["family"].split()[0] if r["family"].startswith("scipy") else r["family"]
+                if fam not in best or r["wall"] < best[fam]["wall"]:
+                    best[fam] = r
+        default = best.get("default")
+        line = ", ".join(f"{fam} {r['wall']:.3f} s" for fam, r in best.items())
+        say(f"  {label}: {line}")
+        if default and "scipy" in best:
+            say(f"  {label}: default is {best['scipy']['wall'] / default['wall']:.0f}x faster than the "
+                "best scipy set-up at MAS error <= 1e-3")
+    say("targets: base case <= 0.15 s and B = 3.9 cm <= 0.3 s at MAS error <= 1e-3 (warm, 10 s of "
+        "swimming); >= 10x faster than the best scipy set-up at equal error")
+    if figure:
+        import os
+
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, len(cases), figsize=(5.5 * len(cases), 4), squeeze=False)
+        for ax, (_, label) in zip(axes[0], cases):
+            fams = sorted({r["family"] for r in rows if r["case"] == label})
+            for fam in fams:
+                pts = [r for r in rows if r["case"] == label and r["family"] == fam and r["error"] > 0]
+                ax.loglog([p["wall"] for p in pts], [p["error"] for p in pts], "o-", ms=4, label=fam)
+            ax.axhline(1e-3, color="k", lw=0.8, ls=":")
+            ax.set(xlabel="wall time (s)", ylabel="relative MAS error", title=label)
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        os.makedirs(os.path.dirname(figure) or ".", exist_ok=True)
+        fig.savefig(figure, dpi=110)
+        say(f"wrote {figure}")
     return rows

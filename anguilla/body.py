@@ -10,7 +10,7 @@ radius of Sect. 2.2) and b (width, in the plane): A = pi a b, I = pi a b^3 / 4. 
 (Sect. 4.3.3): b(s) = b0 (1 - r s / l); ``circular=True`` keeps a = b along the body,
 ``circular=False`` keeps a at its head value a0 while b tapers.
 
-Damping: the text's (43) does not balance dimensionally (NOTES.md). We read it as (50) does, in
+Damping: the text's (43) does not balance dimensionally (docs/readings.md#damping). We read it as (50) does, in
 the paper's code units: delta(s) = 2 b(s)^2 delta_bar, delta_bar = 1 g cm / ms = 0.01 N s, so
 delta = 2e-6 N m^2 s for b = 1 cm. Pass ``damping_coefficient`` to change delta_bar, or
 ``damping`` (N m^2 s, a number or a callable of s) to set delta(s) directly.

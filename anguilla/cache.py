@@ -9,18 +9,30 @@ reported as corrupted (:class:`CacheError`) rather than used.
 
 ``tests/test_cache_staleness.py`` recomputes a cheap point of every cached sweep, so cached
 data cannot go stale silently when the code changes.
+
+The committed files in ``data/`` are written only by the maintainer command (``python -m anguilla
+refresh``, which sets ``ANGUILLA_MAINTAINER=1``). Anywhere else -- a notebook run with other
+parameters, ``reproduce``, the tests, a user's session -- a result that would replace a committed
+file goes to ``build/data/`` instead (and is read from there when its key matches), and the
+reason is reported; a corrupted or edited committed file is reported with a warning and left as
+it is.
 """
 from __future__ import annotations
 
 import hashlib
 import importlib
 import json
+import os
+import warnings
 from pathlib import Path
 
 from anguilla import __version__
 from anguilla import sweep as sweepmod
 
 DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+#: where results go that must not replace the committed files of DATA_DIR (see module docstring)
+BUILD_DATA_DIR = Path(__file__).resolve().parent.parent / "build" / "data"
+MAINTAINER_FLAG = "ANGUILLA_MAINTAINER"
 FORMAT = "anguilla-sweep-1"
 
 
@@ -63,6 +75,15 @@ def load(name, directory=None):
         raise CacheError(f"cache file {p.name} is not an anguilla sweep file (format {FORMAT})")
     if _rows_hash(doc["table"]) != doc.get("table_sha256"):
         raise CacheError(f"cache file {p.name} is corrupted: its rows do not match their hash")
+    grid = doc.get("grid", {})
+    points = grid["points"] if isinstance(grid, dict) and list(grid) == ["points"] else grid
+    try:
+        own_key = cache_key(doc.get("name"), points, doc.get("function"), doc.get("version"))
+    except (TypeError, ValueError) as error:
+        raise CacheError(f"cache file {p.name} has an invalid grid ({error})") from None
+    if own_key != doc.get("key") or doc.get("name") != name:
+        raise CacheError(f"cache file {p.name} was edited: its name, grid, function or version "
+                         "no longer match its key")
     meta = {k: v for k, v in doc.items() if k != "table"}
     return meta, sweepmod.SweepResult.from_dict(doc["table"], meta)
 
@@ -120,24 +141,46 @@ def cached_sweep(name, fn, grid, *, recompute=False, executor=None, max_workers=
     """
     function = f"{fn.__module__}:{fn.__qualname__}"
     key = cache_key(name, grid, function)
-    here = Path(directory).resolve() if directory is not None else DATA_DIR
-    label = f"data/{name}.json" if here == DATA_DIR.resolve() else f"{name}.json (in {here.name}/)"
+    here = Path(directory).resolve() if directory is not None else DATA_DIR.resolve()
+    committed = here == DATA_DIR.resolve()
+    maintainer = os.environ.get(MAINTAINER_FLAG) == "1"
+    label = f"data/{name}.json" if committed else f"{name}.json (in {here.name}/)"
+    # where a result may be written: the committed data/ only for the maintainer command
+    target = here if (not committed or maintainer) else BUILD_DATA_DIR.resolve()
+    target_label = label if target == here else f"build/data/{name}.json"
     if not recompute:
-        try:
-            found = load(name, directory)
-        except CacheError as error:
-            report(f"cache: {error}; recomputing")
-            found = None
-        if found is not None:
+        places = [here] if target == here else [here, target]
+        for place in places:
+            where = label if place == here else target_label
+            try:
+                found = load(name, place)
+            except CacheError as error:
+                if place == here and committed:
+                    warnings.warn(f"{error}; it is left as it is (the committed file is restored by "
+                                  "'git checkout data/' or rebuilt by 'python -m anguilla refresh')",
+                                  stacklevel=2)
+                report(f"cache: {error}; not used")
+                continue
+            if found is None:
+                continue
             meta, result = found
             if meta.get("key") == key:
-                report(f"cache: loaded {label} ({result.summary()})")
+                report(f"cache: loaded {where} ({result.summary()})")
                 return result
-            why = "version" if meta.get("version") != __version__ else "parameters or function"
-            report(f"cache: {label} does not match ({why} changed); recomputing")
+            if place == here:
+                why = "version" if meta.get("version") != __version__ else "parameters or function"
+                report(f"cache: {where} does not match ({why} differ); recomputing")
     else:
         report(f"cache: recomputing {label} (recompute=True)")
-    result = sweepmod.sweep(fn, grid, executor, max_workers=max_workers, units=units, desc=name)
-    save(name, result, grid, function, rebuild or "", directory, description)
-    report(f"cache: wrote {label} ({result.summary()})")
+    try:
+        result = sweepmod.sweep(fn, grid, executor, max_workers=max_workers, units=units, desc=name)
+    except sweepmod.SweepInterrupted as stop:
+        # keep the finished points where they cannot be mistaken for the cache
+        partial = save(f"{name}.partial", stop.result, grid, function, rebuild or "",
+                       BUILD_DATA_DIR, description)
+        report(f"cache: {stop}; they were saved to {partial.relative_to(partial.parents[2])}")
+        raise
+    save(name, result, grid, function, rebuild or "", target, description)
+    report(f"cache: wrote {target_label} ({result.summary()})"
+           + ("" if target == here else f"; the committed {label} is unchanged"))
     return result

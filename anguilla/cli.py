@@ -90,17 +90,27 @@ def _parser():
     sim.add_argument("--frequency", type=float, default=2.0, help="f, Hz (default 2)")
     sim.add_argument("--no-fluid", action="store_true", help="no body force")
     sim.add_argument("--t-end", type=float, default=10.0, help="duration, s (default 10)")
-    sim.add_argument("--dt", type=float, default=5e-4, help="time step, s (default 5e-4)")
+    sim.add_argument("--dt", type=float, default=None,
+                     help="a fixed time step, s (default: the extrapolated scheme, MAS within 1e-3)")
+    sim.add_argument("--rtol", type=float, default=None,
+                     help="locally error-controlled step with this tolerance (instead of the default)")
     sim.add_argument("--until-converged", action="store_true",
                      help="stop when the MAS has converged (at most --t-end)")
     sim.add_argument("--output", metavar="FILE.npz", help="write the sampled result to an NPZ file")
     sim.add_argument("--json", action="store_true", help="print the summary as JSON")
+    sim.add_argument("--no-venv", action="store_true",
+                     help="use the current Python environment instead of the checkout's .venv")
 
     ben = sub.add_parser("bench", help="time the simulator against a baseline and print a table",
                          description="Benchmark of the rod simulator (see anguilla.bench).")
     ben.add_argument("--quick", action="store_true", help="N = 20, 40, 80 only, 1 repeat")
     ben.add_argument("--full-baseline", action="store_true",
                      help="run the RK45 baseline over the whole 10 s (about 5 minutes)")
+    ben.add_argument("--work-precision", action="store_true",
+                     help="MAS error against wall time for the default, fixed steps, the locally "
+                     "adaptive step and scipy's BDF/Radau/LSODA (table and build/bench/work-precision.png)")
+    ben.add_argument("--no-venv", action="store_true",
+                     help="use the current Python environment instead of the checkout's .venv")
 
     ref = sub.add_parser(
         "refresh",
@@ -139,6 +149,11 @@ def _cmd_reproduce(args):
         print(f"error: {error}", file=sys.stderr)
         return 2
     output = args.output or reproduce.DEFAULT_OUTPUT
+    import time
+
+    from anguilla import cache
+
+    start = time.time()
     outcomes = reproduce.reproduce(
         [p.name for p in paths], output_dir=output, cell_timeout=args.cell_timeout, jobs=args.jobs,
         recompute=not args.use_cache,
@@ -148,7 +163,14 @@ def _cmd_reproduce(args):
         print(f"error: {o.message}\n       (executed copy: {o.output})", file=sys.stderr)
     print(f"{len(outcomes) - len(failed)} of {len(outcomes)} notebooks ran; "
           f"executed copies and figures are in {output}", file=sys.stderr)
-    return 1 if failed else 0
+    differ = []
+    if not args.use_cache:
+        rebuilt = [p.stem for p in cache.BUILD_DATA_DIR.glob("*.json") if p.stat().st_mtime >= start]
+        if rebuilt:
+            comparisons = reproduce.compare_sweeps(sorted(rebuilt))
+            print(reproduce.comparison_table(comparisons), file=sys.stderr)
+            differ = [c for c in comparisons if not c.ok]
+    return 1 if failed or differ else 0
 
 
 def _cmd_simulate(args):
@@ -156,15 +178,27 @@ def _cmd_simulate(args):
 
     import numpy as np
 
+    from pathlib import Path
+
     from anguilla import simulation
 
+    output = None
+    if args.output:
+        # np.savez adds ".npz" to other names: say so now, and check the folder before the run
+        output = Path(args.output)
+        if output.suffix != ".npz":
+            output = output.with_name(output.name + ".npz")
+        if not output.parent.is_dir():
+            print(f"error: --output {args.output}: the folder {str(output.parent)!r} does not exist",
+                  file=sys.stderr)
+            return 2
     try:
         res = simulation.simulate(
             amplitude=args.amplitude, length=args.length, radius=args.radius, n_links=args.n_links,
             youngs_modulus=args.youngs_modulus, damping_coefficient=args.damping_coefficient,
             taper=args.taper, circular=not args.elliptic, activation=args.activation,
             mean_curvature=args.mean_curvature, frequency=args.frequency, fluid=not args.no_fluid,
-            t_end=args.t_end, dt=args.dt, until_converged=args.until_converged)
+            t_end=args.t_end, dt=args.dt, rtol=args.rtol, until_converged=args.until_converged)
     except ValueError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
@@ -174,16 +208,25 @@ def _cmd_simulate(args):
         if res is None:
             return 1
     summary = {"mas": res.mas, "time_to_mas_s": res.time_to_mas, "heading_deg": float(np.degrees(res.heading)),
-               "t_end_s": float(res.t[-1]), "complete": res.complete, "parameters": res.parameters}
+               "t_end_s": float(res.t[-1]), "complete": res.complete, "converged": res.converged,
+               "steps": res.steps, "parameters": res.parameters}
     if args.json:
         print(json.dumps(summary, indent=2, default=str))
     else:
         print(res.summary())
-    if args.output:
-        np.savez_compressed(args.output, t=res.t, x1=res.x1, y1=res.y1, phi=res.phi, vx1=res.vx1,
-                            vy1=res.vy1, phid=res.phid, com=res.com,
-                            summary=json.dumps(summary, default=str))
-        print(f"wrote {args.output}", file=sys.stderr)
+    if output is not None:
+        try:
+            np.savez_compressed(output, t=res.t, x1=res.x1, y1=res.y1, phi=res.phi, vx1=res.vx1,
+                                vy1=res.vy1, phid=res.phid, com=res.com,
+                                summary=json.dumps(summary, default=str))
+        except OSError as error:
+            print(f"error: --output {args.output}: {error.strerror or error}", file=sys.stderr)
+            return 2
+        print(f"wrote {output}", file=sys.stderr)
+    if res.converged is False:
+        print(f"warning: the MAS has not converged to {res.parameters['mas_tolerance']:g} by t = {res.t[-1]:g} s "
+              "(--t-end); the value printed is the last one-period speed", file=sys.stderr)
+        return 1
     return 0 if res.complete else 1
 
 
@@ -198,7 +241,8 @@ def main(argv=None):
     args, extra = parser.parse_known_args(argv)
     if args.command != "test" and extra:
         parser.error(f"unrecognised arguments: {' '.join(extra)}")
-    if args.command in ("reproduce", "test", "refresh") and not args.no_venv:
+    if args.command in ("reproduce", "test", "refresh", "simulate", "bench") and \
+            not args.no_venv:
         _bootstrap.reexec_in_venv(argv)  # returns only when already in the right environment
     if args.command == "reproduce":
         return _cmd_reproduce(args)
@@ -211,7 +255,9 @@ def main(argv=None):
     if args.command == "bench":
         from anguilla import bench
 
-        if args.quick:
+        if args.work_precision:
+            bench.work_precision()
+        elif args.quick:
             bench.run(sizes=(20, 40, 80), repeats=1, full_baseline=args.full_baseline)
         else:
             bench.run(full_baseline=args.full_baseline)
@@ -219,8 +265,14 @@ def main(argv=None):
     if args.command == "refresh":
         from anguilla import reproduce
 
+        try:
+            reproduce.resolve(args.notebooks)
+        except ValueError as error:
+            print(f"error: {error}", file=sys.stderr)
+            return 2
         for path in reproduce.refresh(args.notebooks, cell_timeout=args.cell_timeout):
-            print(f"refreshed {path.name}", file=sys.stderr)
+            print(f"refreshed {path.name} (stored outputs, notebooks/figures/ and data/ may have "
+                  "changed: review with git diff)", file=sys.stderr)
         return 0
     parser.print_help()
     return 0

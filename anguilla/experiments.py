@@ -6,6 +6,8 @@ dimensionless numbers out (keys say which).
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from scipy import optimize
 
@@ -74,3 +76,77 @@ def swim_point(amplitude=0.025, youngs_modulus=0.7e6, taper=0.0, circular=True,
     return {"mas": res.mas, "time_to_mas_s": res.time_to_mas,
             "lateral_oscillation_m": 0.5 * float(np.ptp(across)),
             "axial_oscillation_m": 0.5 * float(np.ptp(along))}
+
+
+#: Points of the accuracy map (notebook 4.2, data/accuracy-map.json): the parameter space over
+#: which the default time integration is claimed to give MAS within 1e-3 (relative) of the
+#: dt -> 0 limit -- every range the notebooks use, and beyond. Only what differs from the base
+#: case is given.
+ACCURACY_CASES = (
+    {}, {"amplitude": 0.005}, {"amplitude": 0.01}, {"amplitude": 0.015}, {"amplitude": 0.03},
+    {"amplitude": 0.035}, {"amplitude": 0.039}, {"amplitude": 0.043},
+    {"n_links": 10}, {"n_links": 20}, {"n_links": 80}, {"n_links": 160}, {"n_links": 320},
+    {"n_links": 10, "amplitude": 0.043},
+    {"youngs_modulus": 0.1e6}, {"youngs_modulus": 2e6}, {"youngs_modulus": 20e6},
+    {"youngs_modulus": 70e6}, {"youngs_modulus": 700e6},
+    {"youngs_modulus": 0.4e6, "activation": "constant-activation"},
+    {"youngs_modulus": 1e6, "activation": "constant-activation"},
+    {"youngs_modulus": 2e6, "activation": "constant-activation"},
+    {"youngs_modulus": 700e6, "activation": "constant-activation"},
+    {"taper": 0.3}, {"taper": 0.7}, {"taper": 0.5, "circular": False},
+    {"taper": 0.7, "circular": False}, {"taper": 0.7, "activation": "constant-activation"},
+    {"taper": 0.5, "circular": False, "activation": "constant-activation"},
+    {"taper": 0.5, "mean_curvature": -4.0}, {"taper": 0.5, "mean_curvature": 4.0},
+    {"mean_curvature": 2.0},
+    {"wavelengths": 1.5, "amplitude": 0.016}, {"wavelengths": 2.0, "amplitude": 0.0125},
+    {"wavelengths": 3.0, "amplitude": 0.008},
+    {"softening": True, "n_links": 10}, {"softening": True, "n_links": 40},
+)
+
+
+def accuracy_grid():
+    """The points of :data:`ACCURACY_CASES` with every parameter of :func:`accuracy_point` given."""
+    import inspect
+
+    defaults = {name: p.default for name, p in inspect.signature(accuracy_point).parameters.items()}
+    return [{**defaults, **case} for case in ACCURACY_CASES]
+
+
+def accuracy_point(amplitude=0.025, n_links=40, youngs_modulus=0.7e6, activation="constant-curvature",
+                   taper=0.0, circular=True, mean_curvature=0.0, wavelengths=1.0, softening=False,
+                   t_end=12.0):
+    """Sect. 4.2 accuracy map: the default time integration against the dt -> 0 limit.
+
+    Arguments as for :func:`anguilla.simulate` (SI). The limit is the default scheme with ten
+    times smaller steps (``coarse_step=1e-4``: extrapolated fixed-step runs, halved until they
+    converge as dt^2); ``mas_limit_uncertainty`` is its own error estimate (that of its finest
+    run, before extrapolation), which bounds the limit's error generously. The relative error is taken against
+    max(|limit|, 0.01), an absolute criterion for swimmers slower than 0.01 u. Returns the MAS (V/u) and time to MAS (s)
+    of the default run and of the limit, the conditioning of the time to MAS, the relative MAS
+    error, and the default run's cost in steps (machine-independent; wall times are measured by
+    ``python -m anguilla bench``).
+    """
+    case = dict(amplitude=amplitude, n_links=n_links, youngs_modulus=youngs_modulus,
+                activation=activation, taper=taper, circular=circular,
+                mean_curvature=mean_curvature, wavelengths=wavelengths, softening=softening,
+                t_end=t_end)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", simulation.AccuracyWarning)
+        default = simulation.simulate(**case)
+    # the reference: the same extrapolated fixed-step runs with ten times smaller steps (2e-4,
+    # 1e-4 and 5e-5 s at first), halved until they converge as dt^2; its own estimate bounds it
+    reference = simulation.simulate(coarse_step=1e-4, **case)
+    limit = reference.mas
+    return {"mas": default.mas, "time_to_mas_s": default.time_to_mas,
+            "mas_limit": limit,
+            "mas_limit_uncertainty": reference.steps["error_estimate"] * max(abs(limit), 0.01),
+            "time_to_mas_limit_s": reference.time_to_mas,
+            # conditioning of the time to MAS: how far it moves when the band 0.01 moves by
+            # +-5e-5 (about 1e-4 of V/u, the size of the default's error in the speed while it
+            # approaches the MAS)
+            "time_to_mas_sensitivity_s": max(
+                abs(reference.time_to_reach(0.01 + d) - reference.time_to_mas) for d in (-5e-5, 5e-5)),
+            "mas_relative_error": (default.mas - limit) / max(abs(limit), 0.01),
+            "reference_steps": reference.steps["accepted"],
+            "steps": default.steps["accepted"], "refinements": default.steps["refinements"],
+            "error_estimate": default.steps["error_estimate"], "warned": bool(caught)}

@@ -238,7 +238,7 @@ def measure_mode(mode=1, *, n_links=40, amplitude=1e-3, periods=5.0, damping=0.0
     res = simulate(n_links=n_links, length=length, radius=radius, youngs_modulus=youngs_modulus,
                    density=density, damping=damping, activation=lambda s, t: np.zeros_like(s),
                    fluid=False, method="DOP853", rtol=rtol, atol=atol, t_end=periods * period,
-                   dt=interval, output_interval=interval, initial_state={"q": q0})
+                   output_interval=interval, initial_state={"q": q0})
     a = res.phi @ shape / (shape @ shape)
     t = res.t
     i = np.flatnonzero(np.sign(a[1:]) != np.sign(a[:-1]))

@@ -144,6 +144,83 @@ def reproduce(names=(), output_dir=DEFAULT_OUTPUT, cell_timeout=600, jobs=1, str
     return sorted(outcomes, key=lambda o: order[o.notebook])
 
 
+#: largest relative difference allowed between a recomputed sweep and the committed one. The
+#: numbers carry about 1e-4 of accuracy (the default time integration's contract is 1e-3 for the
+#: MAS); round-off differences between machines are near 1e-14, so 1e-9 tells them from a change.
+REPRODUCTION_TOLERANCE = 1e-9
+
+
+@dataclass
+class Comparison:
+    file: str
+    rows: int
+    max_relative_difference: float
+    ok: bool
+    message: str = ""
+
+
+def compare_sweeps(names=None, rebuilt_dir=None, committed_dir=None, tolerance=REPRODUCTION_TOLERANCE):
+    """Compare recomputed sweeps (``build/data/``) with the committed ones (``data/``), row by row.
+
+    Every numeric column must agree within ``tolerance`` (relative, with an absolute floor of
+    ``tolerance`` for values near zero); rows, parameters and failures must be the same.
+    Returns one :class:`Comparison` per file.
+    """
+    import math
+
+    from anguilla import cache
+
+    rebuilt_dir = Path(rebuilt_dir or cache.BUILD_DATA_DIR)
+    committed_dir = Path(committed_dir or cache.DATA_DIR)
+    names = sorted(p.stem for p in rebuilt_dir.glob("*.json")) if names is None else names
+    out = []
+    for name in names:
+        try:
+            new = cache.load(name, rebuilt_dir)
+            old = cache.load(name, committed_dir)
+        except cache.CacheError as error:
+            out.append(Comparison(f"{name}.json", 0, math.inf, False, str(error)))
+            continue
+        if new is None or old is None:
+            out.append(Comparison(f"{name}.json", 0, math.inf, False,
+                                  "missing in " + ("build/data" if new is None else "data")))
+            continue
+        (meta_new, a), (meta_old, b) = new, old
+        if meta_new["key"] != meta_old["key"] or len(a.rows) != len(b.rows):
+            out.append(Comparison(f"{name}.json", len(a.rows), math.inf, False,
+                                  "different grid, function or version"))
+            continue
+        worst, problem = 0.0, ""
+        for ra, rb in zip(a.rows, b.rows):
+            if set(ra) != set(rb) or bool(ra.get("error")) != bool(rb.get("error")):
+                problem = "different columns or failures"
+                break
+            for key, x in ra.items():
+                y = rb[key]
+                if isinstance(x, bool) or not isinstance(x, (int, float)):
+                    if x != y:
+                        problem = f"column {key!r} differs"
+                    continue
+                if not (math.isfinite(x) and math.isfinite(y)):
+                    if not (math.isnan(x) and math.isnan(y)) and x != y:
+                        problem = f"column {key!r}: {x!r} against {y!r}"
+                    continue
+                worst = max(worst, abs(x - y) / max(abs(y), 1.0 if abs(y) < tolerance else abs(y)))
+        ok = not problem and worst <= tolerance
+        out.append(Comparison(f"{name}.json", len(a.rows), worst, ok, problem))
+    return out
+
+
+def comparison_table(comparisons, tolerance=REPRODUCTION_TOLERANCE):
+    """The comparisons as a short text table."""
+    lines = [f"recomputed sweeps against the committed data/ (tolerance {tolerance:g}, relative):",
+             f"  {'file':42s} {'rows':>5} {'max rel. diff':>14}  verdict"]
+    for c in comparisons:
+        verdict = "same" if c.ok else f"DIFFERS {c.message}".rstrip()
+        lines.append(f"  {c.file:42s} {c.rows:5d} {c.max_relative_difference:14.1e}  {verdict}")
+    return "\n".join(lines)
+
+
 def refresh(names=(), cell_timeout=600):
     """Re-execute committed notebooks *in place* (for maintainers, after editing one).
 
@@ -152,9 +229,14 @@ def refresh(names=(), cell_timeout=600):
     nbclient directly with the ``python3`` kernel and no timing metadata, so that the files
     carry no timestamps. Raises on the first failing cell.
     """
+    import os
+
     import nbformat
     from nbclient import NotebookClient
 
+    # the one command allowed to write the committed figures and data/ (anguilla.style, .cache);
+    # the kernels inherit the flag from this process's environment
+    os.environ["ANGUILLA_MAINTAINER"] = "1"
     done = []
     for path in resolve(names):
         nb = nbformat.read(path, as_version=4)

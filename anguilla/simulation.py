@@ -1,17 +1,26 @@
 """``anguilla.simulate``: the actuated elastic rod in a fluid (Sects. 3-4, App. B).
 
 Defaults are the paper's base case (Sect. 4.3): a uniform circular rod, l = 20 cm, a = b = 1 cm,
-rho = 1 g/cm^3, E = 0.7 MPa, delta as read in NOTES.md, N = 40, in water with Taylor's drag
+rho = 1 g/cm^3, E = 0.7 MPa, delta as read in docs/readings.md#damping, N = 40, in water with Taylor's drag
 (C_N = 1), actuated by the curvature of the intrinsic sine of amplitude B = 2.5 cm travelling
 head -> tail at u = 40 cm/s (2 Hz), starting at rest in the discrete intrinsic shape. All
 arguments and results are SI.
 
-Time integration (see :mod:`anguilla._kernels`): SBDF2 with the internal moments implicit, at a
-fixed step ``dt`` (default 0.5 ms; results sampled every 1 ms, the paper's tau). ``method`` may instead name a scipy
-``solve_ivp`` method ("RK45", "DOP853", "Radau", ...) with ``rtol``/``atol``: that is the slow
-reference path used by the verification tests.
+Time integration (see :mod:`anguilla._kernels`): SBDF2 with the internal moments implicit.
+By default three fixed-step runs at 2k, k and k/2 (k = 1 ms at 2 Hz); the last two are
+Richardson-extrapolated, y = y_{k/2} + (y_{k/2} - y_k) / 3, since SBDF2's global error is
+C(t) k^2 + O(k^3). Their one-period speeds give a global error estimate (that of the k/2 run)
+and a convergence check (the differences must fall by about 4 per halving); until both pass,
+every step is halved. This was chosen by measurement: local error control is no more accurate
+than a fixed step at equal cost here, while the extrapolation is 10-100 times more accurate in
+the MAS (accuracy map of notebook 4.2, ``python -m anguilla bench --work-precision``). Over the
+parameter space the notebooks use, the MAS is then within 1e-3 (relative) of the dt -> 0 limit.
+``dt=`` gives one fixed-step run (warned about when its own local error estimate is large),
+``rtol=`` the locally error-controlled variable step. Results are sampled every 1 ms (the
+paper's tau). ``method`` may instead name a scipy ``solve_ivp`` method ("RK45", "DOP853",
+"Radau", ...) with ``rtol``/``atol``: that is the slow reference path of the verification tests.
 
-Mean asymptotic speed (MAS, NOTES.md): with T = 1/f the activation period and u the wave
+Mean asymptotic speed (MAS, docs/readings.md#mas): with T = 1/f the activation period and u the wave
 speed, the one-period speed is Vbar(t) = |X(t) - X(t - T)| / (T u), X the mass centre; MAS is
 Vbar at the end of the run (an average over the last period). ``time_to_mas`` is the first
 time after which Vbar stays within 0.01 of the MAS. With ``until_converged=True`` the run goes
@@ -20,6 +29,7 @@ within ``mas_tolerance``.
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -30,9 +40,44 @@ from anguilla import activation as act
 from anguilla import body as bodymod
 from anguilla import muscle, rod, taylor, validation
 
-__all__ = ["simulate", "SimulationResult", "SimulationError", "taylor_drag_law"]
+__all__ = ["simulate", "SimulationResult", "SimulationError", "AccuracyWarning", "taylor_drag_law"]
 
 SCIPY_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+#: The default scheme (see simulate): fixed-step SBDF2 runs at 2k, k and k/2; the last two are
+#: Richardson-extrapolated. k is EXTRAPOLATION_STEP activation periods (1 ms at 2 Hz); every step
+#: is halved (up to MAX_REFINEMENTS times) until the one-period speeds show that the runs are in
+#: the range where their error is C(t) k^2 -- the differences fall by at least ORDER_RATIO_MIN per
+#: halving -- and that the k/2 run's own error is below REFINE_THRESHOLD (relative). These values
+#: were chosen by measurement: with them the MAS is within 1e-3 (relative) of the dt -> 0 limit
+#: over the whole parameter space the notebooks use (accuracy map in
+#: notebooks/4.2-code-verification.ipynb; tests/test_accuracy.py checks a subset).
+EXTRAPOLATION_STEP = 1.0e-3 / 0.5
+REFINE_THRESHOLD = 1.0e-2
+ORDER_RATIO_MIN = 3.0  #: differences must fall by at least this per halving (4 for C k^2)
+NEGLIGIBLE_ESTIMATE = 1.0e-6  #: below this the finest run is accurate whatever the ratio
+MAX_REFINEMENTS = 5
+#: omega_1 k/2 <= BENDING_RESOLUTION for the finest run: the start from rest rings the first
+#: bending mode (underdamped at every E of the paper), and at stiff E (>= 20 MPa) its ringing
+#: shapes the approach to the MAS. With coarser steps the runs converge as k^2 -- but to the
+#: over-damped numerical solution (measured at E = 700 MPa: time to MAS 83 ms late while the
+#: differences fell by 3.97 per halving). 0.05 is about 125 steps per period of that mode; the
+#: base case (omega_1 = 74 rad/s) is not affected.
+BENDING_RESOLUTION = 0.05
+#: Tolerance of the locally error-controlled step (rtol=...) used to judge a fixed step (below).
+DEFAULT_RTOL = 1.0e-6
+INITIAL_STEP = 1.0e-5  #: s, first step of an error-controlled run (IMEX Euler, error ~ k^2)
+MIN_STEP = 1.0e-9  #: s, an error-controlled run that needs smaller steps fails
+PRESCRIBED_DT = 5.0e-4  #: s, RK4 step of the prescribed-shape path (Sect. 4.1)
+MAX_SAMPLE_BYTES = 4 * 2**30  #: largest memory for the samples of a run (simulate refuses more)
+KAPPA_TABLE_SPACING = 5.0e-4  #: s, time table of non-sine activations (Hermite in time)
+#: a fixed step whose error estimate exceeds these multiples of DEFAULT_RTOL warns / fails
+FIXED_STEP_WARN = 1.0
+FIXED_STEP_REFUSE = 1.0e3
+
+
+class AccuracyWarning(UserWarning):
+    """A fixed time step too large for the accuracy the library promises by default."""
 
 
 class SimulationError(RuntimeError):
@@ -85,6 +130,12 @@ class SimulationResult:
     wave_speed: float  #: u, m/s
     parameters: dict = field(default_factory=dict)
     complete: bool = True  #: False if the run stopped early (see SimulationError)
+    #: what the time integrator did (steps accepted/rejected, smallest/largest step, error
+    #: estimates; see anguilla._kernels.run), or None for the scipy and prescribed paths
+    steps: dict = None
+    #: with until_converged: True if the one-period speed settled to mas_tolerance, False if
+    #: t_end came first; None when until_converged was not asked for
+    converged: bool = None
 
     # --- kinematics ----------------------------------------------------------------------
     def midpoints(self):
@@ -171,7 +222,7 @@ class SimulationResult:
 
     @property
     def mas(self):
-        """Mean asymptotic speed V/u: Vbar over the last period (NaN if shorter than one)."""
+        """Mean asymptotic speed V/u: Vbar over the last period (NaN if the run is shorter)."""
         return float(self.period_speed()[-1])
 
     @property
@@ -187,14 +238,7 @@ class SimulationResult:
         """
         band = validation.real("band", band, 0.0, 1.0, low_open=True)
         vbar = self.period_speed() if speed == "path" else self.period_speed_x()
-        mas = vbar[-1]
-        if not np.isfinite(mas):
-            return float("nan")
-        outside = np.flatnonzero(~(np.abs(vbar - mas) <= band))
-        if outside.size == 0:
-            return float(self.t[0])
-        last = outside[-1]
-        return float(self.t[last + 1]) if last + 1 < len(self.t) else float("nan")
+        return settling_time(self.t, vbar, band)
 
     def turning_rate(self):
         """Rate of turning (rad/s, positive counter-clockwise, i.e. to the swimmer's left).
@@ -213,6 +257,8 @@ class SimulationResult:
     def heading(self):
         """Direction of the mass centre's displacement over the last period, rad (pi: along -x)."""
         k = self.samples_per_period
+        if len(self.t) <= k:
+            return float("nan")
         X = self.com
         d = X[-1] - X[-1 - k]
         return float(np.arctan2(d[1], d[0]))
@@ -271,11 +317,54 @@ class SimulationResult:
             f"E = {self.body.youngs_modulus / 1e6:g} MPa, B = {p.get('amplitude', float('nan')) * 100:g} cm, "
             f"u = {self.wave_speed * 100:g} cm/s, fluid = {p.get('fluid')}",
             f"simulated {self.t[-1] - self.t[0]:g} s ({len(self.t)} samples), method {p.get('method')}"
-            + ("" if self.complete else "  [INCOMPLETE]"),
+            + (f" ({p['scheme']}, {self.steps['accepted']} steps)" if self.steps and p.get('scheme') else "")
+            + ("" if self.complete else "  [INCOMPLETE]")
+            + ("  [MAS NOT CONVERGED]" if self.converged is False else ""),
             f"MAS = {self.mas:.5f} (V/u), time to MAS = {self.time_to_mas:.3f} s, "
             f"heading = {np.degrees(self.heading):.2f} deg",
         ]
         return "\n".join(lines)
+
+
+def warm_up():
+    """Compile every kernel of the simulator into numba's on-disk cache (run by the set-up).
+
+    Later processes then load machine code instead of compiling it: the first ``simulate`` in
+    a new process takes about a second instead of about ten (``python -m anguilla bench``).
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)
+        simulate(n_links=4, t_end=0.01)  # extrapolated scheme, sine grid
+        simulate(n_links=10, t_end=0.01, rtol=1e-4, softening=True, fluid=False)  # adaptive
+        simulate(n_links=4, t_end=0.01, dt=1e-3, activation=lambda s, t: 0 * s)  # time table
+        simulate(n_links=4, t_end=0.01, prescribed_shape="sine")  # Sect. 4.1 kernel
+
+
+def settling_time(t, vbar, band=0.01):
+    """First time (s) after which ``vbar`` stays within ``band`` of its last value (NaN if never)."""
+    mas = vbar[-1]
+    if not np.isfinite(mas):
+        return float("nan")
+    outside = np.flatnonzero(~(np.abs(vbar - mas) <= band))
+    if outside.size == 0:
+        return float(t[0])
+    last = outside[-1]
+    return float(t[last + 1]) if last + 1 < len(t) else float("nan")
+
+
+def _provenance(value):
+    """An argument as plain JSON-able data for ``result.parameters`` (callables by name)."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, dict):
+        return {k: _provenance(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_provenance(v) for v in value]
+    return f"<{type(value).__name__}>"
 
 
 def _initial_state(body, curvature, initial_state):
@@ -289,8 +378,16 @@ def _initial_state(body, curvature, initial_state):
         m = body.mass
         x1, y1 = -(x @ m) / m.sum(), -(y @ m) / m.sum()  # mass centre at the origin
         return np.concatenate([[x1, y1], phi]), np.zeros(n + 2)
-    q = np.asarray(initial_state.get("q"), float)
-    v = np.asarray(initial_state.get("v", np.zeros(n + 2)), float)
+    if not isinstance(initial_state, dict) or "q" not in initial_state or \
+            not set(initial_state) <= {"q", "v"}:
+        raise ValueError(f"initial_state = {initial_state!r} must be a dict {{'q': ..., 'v': ...}} "
+                         f"of arrays of shape ({n + 2},) = (x1, y1, phi_1..phi_N) and their rates "
+                         "('v' optional, default at rest)")
+    try:
+        q = np.asarray(initial_state["q"], float)
+        v = np.asarray(initial_state.get("v", np.zeros(n + 2)), float)
+    except (TypeError, ValueError):
+        raise ValueError(f"initial_state['q'] and ['v'] must be arrays of numbers of shape ({n + 2},)") from None
     if q.shape != (n + 2,) or v.shape != (n + 2,) or not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
         raise ValueError(f"initial_state must hold finite 'q' and 'v' of shape ({n + 2},) "
                          "= (x1, y1, phi_1..phi_N) and their rates")
@@ -302,8 +399,9 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
              damping=None, taper=0.0, circular=True, activation="constant-curvature",
              mean_curvature=0.0, wavelengths=1.0, frequency=2.0, reference_modulus=0.7e6,
              softening=False, fluid=True, fluid_density=1.0e3, viscosity=1.0e-3,
-             normal_coefficient=1.0, t_end=10.0, dt=5.0e-4, output_interval=1.0e-3,
-             until_converged=False, mas_tolerance=1.0e-4, method="sbdf2", rtol=1e-8, atol=1e-10,
+             normal_coefficient=1.0, t_end=10.0, dt=None, output_interval=1.0e-3,
+             until_converged=False, mas_tolerance=1.0e-4, method="sbdf2", rtol=None, atol=None,
+             max_step=None, coarse_step=None,
              initial_state=None, prescribed_shape=None, ends="free", muscle_arm=1.0):
     """Simulate the actuated rod (Sects. 3-4, App. B); returns a :class:`SimulationResult`.
 
@@ -350,19 +448,32 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         rho_f (kg/m^3), mu (Pa s), C_N of Taylor's drag.
     t_end : float
         Duration, s (with ``until_converged``: the longest run).
-    dt : float
-        Time step of the SBDF2 integrator, s (default 5e-4: MAS of the base case within 1e-3
-        of its dt -> 0 limit; the error falls as dt^2).
+    dt : float, optional
+        A fixed time step of SBDF2, s. Default None: the extrapolated scheme of the module
+        docstring (MAS within 1e-3 relative of the dt -> 0 limit, measured; what it did is in
+        ``result.steps``). A fixed step
+        whose mean local error estimate exceeds the tolerance 1e-6 gives an
+        :class:`AccuracyWarning`; one a thousand times larger a :class:`SimulationError`.
     output_interval : float
-        Sampling interval of the result, s; a multiple of ``dt`` (default 1e-3).
+        Sampling interval of the result, s (default 1e-3; at least 8 samples per period).
     until_converged : bool
-        Stop when the MAS has converged (module docstring) instead of at ``t_end``.
+        Stop when the MAS has converged (module docstring) instead of at ``t_end``;
+        ``result.converged`` then says whether it did before ``t_end``.
     mas_tolerance : float
         Convergence tolerance of the MAS (V/u) for ``until_converged``.
     method : str
         "sbdf2" (default) or a scipy ``solve_ivp`` method for the reference path.
-    rtol, atol : float
-        Tolerances of the scipy path.
+    rtol, atol : float, optional
+        For "sbdf2": ``rtol`` selects the locally error-controlled variable step (variable-step
+        SBDF2 with the local error estimated against a quadratic predictor, weighted by the size
+        of the motion; see anguilla._kernels.run), ``atol`` is not used. For the scipy methods:
+        their tolerances (default 1e-8 and 1e-10).
+    max_step : float, optional
+        Largest step of the locally error-controlled step, s (default 1/(20 f)).
+    coarse_step : float, optional
+        The coarse step k of the default (extrapolated) scheme, s, rounded down to a divisor of
+        ``output_interval`` (default 1/(500 f): 1 ms at 2 Hz). Smaller is more accurate and
+        slower; the work-precision bench uses it.
     initial_state : dict, optional
         {"q": (x1, y1, phi_1..N), "v": rates}; default: at rest in the intrinsic shape.
     ends : {"free", "periodic"}
@@ -382,6 +493,7 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
     SimulationError
         If the run fails; ``error.result`` holds the samples computed until then.
     """
+    arguments = dict(locals())  # every argument, for result.parameters (provenance)
     body = bodymod.make_body(length=length, n_links=n_links, radius=radius, height=height,
                              taper=taper, circular=circular, density=density,
                              youngs_modulus=youngs_modulus,
@@ -411,23 +523,77 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         raise ValueError(f"fluid = {fluid!r} must be True, False or a force law "
                          "law(x, y, vx, vy, phi, t) -> (Wx, Wy)")
     t_end = validation.real("t_end", t_end, 0.0, 1.0e5, low_open=True)
-    dt = validation.real("dt", dt, 0.0, 0.1, low_open=True)
-    output_interval = validation.real("output_interval", output_interval, dt, t_end)
-    sample_every = int(round(output_interval / dt))
-    if abs(sample_every * dt - output_interval) > 1e-9 * output_interval:
-        raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r}")
+    validation.choice("method", method, ("sbdf2",) + SCIPY_METHODS)
+    if dt is not None:
+        if method != "sbdf2" and prescribed_shape is None:
+            raise ValueError(f"dt = {dt!r} is the step of method = 'sbdf2'; method = {method!r} "
+                             "chooses its own steps from rtol and atol")
+        dt = validation.real("dt", dt, 0.0, 0.1, low_open=True)
+    output_interval = validation.real("output_interval", output_interval, 0.0, t_end, low_open=True)
+    if dt is not None and (prescribed_shape is not None or callable(fluid)):
+        if abs(round(output_interval / dt) * dt - output_interval) > 1e-9 * output_interval:
+            raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r}")
+    if output_interval > 0.125 / frequency:
+        raise ValueError(f"output_interval = {output_interval!r} s must resolve the activation period "
+                         f"1/frequency = {1.0 / frequency:.4g} s: allowed (0, {0.125 / frequency:.4g}] "
+                         "(at least 8 samples per period)")
     validation.boolean("until_converged", until_converged)
     mas_tolerance = validation.real("mas_tolerance", mas_tolerance, 0.0, 1.0, low_open=True)
-    validation.choice("method", method, ("sbdf2",) + SCIPY_METHODS)
-    rtol = validation.real("rtol", rtol, 1e-14, 1.0)
-    atol = validation.real("atol", atol, 0.0, 1.0, low_open=True)
+    validation.choice("ends", ends, ("free", "periodic"))
+    if prescribed_shape is not None:
+        for name, value, default in (("method", method, "sbdf2"), ("ends", ends, "free"),
+                                     ("softening", softening, False), ("rtol", rtol, None),
+                                     ("atol", atol, None)):
+            if value != default:
+                raise ValueError(f"{name} = {value!r} cannot be used with prescribed_shape = "
+                                 f"{prescribed_shape!r} (RK4 on the mass centre at the step dt; "
+                                 "the shape is not integrated)")
+        if initial_state is not None and (not isinstance(initial_state, dict)
+                                          or set(initial_state) != {"com_velocity"}):
+            raise ValueError(f"initial_state = {initial_state!r}: with prescribed_shape it must be "
+                             "{'com_velocity': (vx, vy)} (m/s)")
+    scheme = None
+    tol = DEFAULT_RTOL
+    if method == "sbdf2" and ends == "free" and prescribed_shape is None:
+        if atol is not None:
+            raise ValueError(f"atol = {atol!r} is used only by the scipy methods; method = 'sbdf2' "
+                             "scales its tolerance rtol by the size of the motion (see simulate)")
+        if rtol is not None and dt is not None:
+            raise ValueError(f"rtol = {rtol!r} and dt = {dt!r}: give one of them (rtol sets the "
+                             "locally error-controlled step, dt a fixed step)")
+        scheme = "fixed" if dt is not None else "adaptive" if rtol is not None else "extrapolated"
+        if rtol is not None:
+            tol = validation.real("rtol", rtol, 1e-10, 1e-2)
+        if coarse_step is not None:
+            if scheme != "extrapolated":
+                raise ValueError(f"coarse_step = {coarse_step!r} is an option of the default "
+                                 "(extrapolated) scheme; it cannot be given with dt or rtol")
+            coarse_step = validation.real("coarse_step", coarse_step, 1e-7, output_interval)
+        if max_step is not None and scheme != "adaptive":
+            raise ValueError(f"max_step = {max_step!r} is an option of the locally error-controlled "
+                             "step (give rtol)")
+        max_step = validation.real("max_step", 0.05 / frequency if max_step is None else max_step,
+                                   1e-7, 0.1)
+    else:
+        for name, value in (("max_step", max_step), ("coarse_step", coarse_step)):
+            if value is not None:
+                raise ValueError(f"{name} = {value!r} is an option of method = 'sbdf2' with free "
+                                 "ends and no prescribed shape")
+        rtol = validation.real("rtol", 1e-8 if rtol is None else rtol, 1e-14, 1.0)
+        atol = validation.real("atol", 1e-10 if atol is None else atol, 0.0, 1.0, low_open=True)
+    # the samples (q and v of every run kept in memory): refuse sizes that cannot fit
+    n_samples = int(t_end / output_interval) + 2
+    size = n_samples * (body.n_links + 2) * 8 * 2 * (3 if dt is None and rtol is None else 1)
+    if size > MAX_SAMPLE_BYTES:
+        raise ValueError(f"n_links = {body.n_links}, t_end = {t_end!r} s and output_interval = "
+                         f"{output_interval!r} s would keep {size / 2**30:.1f} GiB of samples "
+                         f"(allowed up to {MAX_SAMPLE_BYTES / 2**30:.0f} GiB): use fewer links, a "
+                         "shorter run or a longer output_interval")
     q0, v0 = _initial_state(body, curvature, None if prescribed_shape else initial_state)
     period = 1.0 / frequency
-    params = dict(amplitude=amplitude, n_links=n_links, youngs_modulus=youngs_modulus, taper=taper,
-                  circular=circular, activation=activation if isinstance(activation, str) else "callable",
-                  mean_curvature=mean_curvature, fluid=fluid if isinstance(fluid, bool) else "callable",
-                  t_end=t_end, dt=dt, method=method, length=length, radius=radius, frequency=frequency,
-                  softening=softening)
+    params = {name: _provenance(value) for name, value in arguments.items()}
+    params.update(frequency=frequency, dt=dt, rtol=rtol, atol=atol, scheme=scheme,
+                  max_step=max_step if scheme == "adaptive" else None)
 
     def make_result(t, q, v, complete=True):
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
@@ -444,11 +610,15 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
                                        initial_state.get("com_velocity", (0.0, 0.0)))
             if v0.shape != (2,):
                 raise ValueError("initial_state['com_velocity'] must be a pair (vx, vy) in m/s")
+        dt = PRESCRIBED_DT if dt is None else dt
+        params["dt"] = dt
+        sample_every = max(1, int(round(output_interval / dt)))
+        if abs(sample_every * dt - output_interval) > 1e-9 * output_interval:
+            raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r}")
         t, q, v = prescribed.simulate_prescribed(body, profile, frequency * length, law, t_end, dt,
                                                  sample_every, v0)
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
                                 curvature, law, period, frequency * length, params, True)
-    validation.choice("ends", ends, ("free", "periodic"))
     if softening and (method != "sbdf2" or ends != "free" or (law is not None and not hasattr(law, "taylor"))):
         raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
                          "Taylor's drag or no fluid")
@@ -463,126 +633,355 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
                           make_result)
     # the kernel multiplies this softening fraction per unit |kappa| by |kappa| at every step
     soft = (muscle.softening_fraction(1.0, body.b_joints, body.h, muscle_arm) if softening
-            else np.zeros(n_links - 1))
-    runner = _SBDF2(body, curvature, law, dt, soft)
+            else np.zeros(body.n_links - 1))
+    if law is not None and not hasattr(law, "taylor"):
+        if dt is None:
+            raise ValueError("a user force law (fluid = callable) runs with a fixed step: give dt "
+                             "(s), or a scipy method (method = 'Radau', ...)")
+        return _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval,
+                                 make_result)
+    weights = _error_weights(body, q0, frequency, wavelengths)
+    sample_times = np.arange(0.0, t_end + 0.5 * output_interval, output_interval)
+    sample_times = sample_times[sample_times <= t_end * (1 + 1e-12)]
+    if scheme == "extrapolated":
+        # the coarse step: about period / 500, and a divisor of the output interval so that
+        # both runs are sampled at step ends (no interpolation error in the extrapolation)
+        target = EXTRAPOLATION_STEP / frequency if coarse_step is None else coarse_step
+        # ... and small enough that the finest run resolves the rod's first bending oscillation
+        target = min(target, 2.0 * BENDING_RESOLUTION / first_bending_frequency(body))
+        coarse = output_interval / np.ceil(output_interval / target * (1 - 1e-12))
+        steps = (2.0 * coarse, coarse, coarse / 2.0)
+    else:
+        steps = (dt if scheme == "fixed" else INITIAL_STEP,)
+
+    def new_run(step):
+        return _Run(_Stepper(body, curvature, law, soft, weights, adaptive=scheme == "adaptive",
+                             step=step, tol=tol, max_step=max_step, q0=q0, v0=v0), q0, v0)
+
+    runs = [new_run(k) for k in steps]
     chunk = t_end if not until_converged else period
-    t_all, q_all, v_all = [np.array([0.0])], [q0[None]], [v0[None]]
-    state = (q0, v0, q0, v0, False, 0.0)
     checks = []
-    while True:
-        remaining = t_end - state[5]
-        n_steps = int(round(min(chunk, remaining) / dt))
-        n_steps -= n_steps % sample_every
-        if n_steps <= 0:
-            break
-        t, q, v, status, state = runner.advance(state, n_steps, sample_every)
-        t_all.append(t[1:])
-        q_all.append(q[1:])
-        v_all.append(v[1:])
-        if status != 0:
-            res = make_result(np.concatenate(t_all), np.concatenate(q_all), np.concatenate(v_all), False)
-            if status == 2:
+    t_reached = 0.0
+    converged = None
+    refinements = 0
+    estimate, ratio = float("nan"), float("nan")
+    while t_reached < t_end * (1 - 1e-12):
+        t_stop = min(t_reached + chunk, t_end)
+        if t_end - t_stop < 1e-9 * t_end:
+            t_stop = t_end
+        while True:
+            failed = [r for r in runs if r.advance(t_stop, sample_times) != 0]
+            if scheme != "extrapolated":
+                break
+            estimate, ratio = ((np.inf, 0.0) if failed else
+                               _speed_differences(body, runs, period, wave_speed, output_interval))
+            asymptotic = estimate <= REFINE_THRESHOLD and ratio >= ORDER_RATIO_MIN
+            if asymptotic or estimate <= NEGLIGIBLE_ESTIMATE or refinements == MAX_REFINEMENTS:
+                break
+            # the runs are not yet in the range where their error is C k^2 (the differences do
+            # not fall by ~4 per halving), the finest one is still too far off, or a coarse one
+            # failed: halve every step, keeping the two finer runs
+            refinements += 1
+            runs = runs[1:] + [new_run(runs[-1].stepper.step / 2.0)]
+        failed = [r for r in runs if r.status != 0]
+        if failed:
+            r = failed[0]
+            res = make_result(*r.samples(), complete=False)
+            res.steps = _statistics(runs, scheme, refinements, estimate, ratio)
+            if r.status == 2:
                 raise SimulationError(f"with softening the bending stiffness became <= 0 near t = "
                                       f"{res.t[-1]:.4f} s (h^2 |kappa| / (4 alpha b) >= 1: use more "
                                       "links or a smaller amplitude); the partial result is in .result", res)
+            hint = {"adaptive": "the error-controlled step fell below 1e-9 s",
+                    "fixed": "the fixed step is too large: leave dt unset for the default, or take "
+                             "a smaller dt",
+                    "extrapolated": f"even at dt = {r.stepper.step:.3g} s"}[scheme]
             raise SimulationError(f"the state became non-finite near t = {res.t[-1]:.4f} s "
-                                  "(try a smaller dt); the partial result is in .result", res)
+                                  f"({hint}); the partial result is in .result", res)
+        t_reached = t_stop
         if not until_converged:
             continue
-        res = make_result(np.concatenate(t_all), np.concatenate(q_all), np.concatenate(v_all))
+        res = make_result(*_combine(runs, scheme))
         checks.append(res.mas)
-        if len(checks) >= 3 and np.isfinite(checks[-3]) and \
+        if len(checks) >= 3 and np.all(np.isfinite(checks[-3:])) and \
                 max(checks[-3:]) - min(checks[-3:]) < mas_tolerance:
-            return res
-    return make_result(np.concatenate(t_all), np.concatenate(q_all), np.concatenate(v_all))
+            converged = True
+            break
+    if until_converged and converged is None:
+        converged = False
+    res = make_result(*_combine(runs, scheme))
+    res.steps = _statistics(runs, scheme, refinements, estimate, ratio)
+    res.converged = converged
+    if scheme == "fixed":
+        _check_fixed_step(res, dt)
+    elif scheme == "extrapolated" and not (estimate <= NEGLIGIBLE_ESTIMATE or (
+            estimate <= REFINE_THRESHOLD and ratio >= ORDER_RATIO_MIN)):
+        warnings.warn(f"the time step was halved {MAX_REFINEMENTS} times and the runs are still "
+                      f"not converging as k^2 (finest run's estimated error {estimate:.2g}, "
+                      f"relative; differences falling by {ratio:.2f} per halving, 4 expected): the "
+                      "extrapolated result may be off by more than 1e-3. This is outside the "
+                      "parameter range where the default's accuracy was measured.",
+                      AccuracyWarning, stacklevel=2)
+    return res
 
 
-class _SBDF2:
-    """The compiled SBDF2 loop for Taylor's drag or no fluid; a Python loop for other laws."""
+class _Run:
+    """One time-stepping run with its samples so far."""
 
-    def __init__(self, body, curvature, law, dt, soft=None):
+    def __init__(self, stepper, q0, v0):
+        self.stepper = stepper
+        self.t, self.q, self.v = [np.array([0.0])], [q0[None]], [v0[None]]
+        self.t_reached = 0.0
+        self.status = 0
+
+    def advance(self, t_stop, sample_times):
+        if self.status == 0 and self.t_reached < t_stop:
+            wanted = sample_times[(sample_times > self.t_reached * (1 + 1e-15) + 1e-15) &
+                                  (sample_times <= t_stop * (1 + 1e-12))]
+            t, q, v, self.status = self.stepper.advance(t_stop, wanted)
+            self.t.append(t)
+            self.q.append(q)
+            self.v.append(v)
+            if self.status == 0:
+                self.t_reached = t_stop
+        return self.status
+
+    def samples(self):
+        return np.concatenate(self.t), np.concatenate(self.q), np.concatenate(self.v)
+
+
+def _combine(runs, scheme):
+    """The run's samples; for the extrapolated scheme y_fine + (y_fine - y_coarse) / 3."""
+    if scheme != "extrapolated":
+        return runs[0].samples()
+    (t, qc, vc), (_, qf, vf) = runs[-2].samples(), runs[-1].samples()
+    # Richardson: the global error of SBDF2 is C(t) dt^2 + O(dt^3)
+    return t, qf + (qf - qc) / 3.0, vf + (vf - vc) / 3.0
+
+
+def _speed_differences(body, runs, period, wave_speed, output_interval):
+    """The error estimate and the convergence check of the extrapolated scheme.
+
+    From the one-period speeds Vbar of the runs at 2k, k and k/2: the estimated error of the
+    k/2 run, max_t |Vbar_{k/2} - Vbar_k| / 3 relative to max_t Vbar_{k/2} (floored at 0.01 V/u, so
+    that for a swimmer that hardly moves the criterion is an absolute one), and the ratio
+    max_t |Vbar_2k - Vbar_k| / max_t |Vbar_k - Vbar_{k/2}|, 4 where the errors are C(t) k^2.
+    """
+    k = int(round(period / output_interval))
+    m = body.mass / body.total_mass
+    speeds = []
+    for r in runs:
+        _, q, _ = r.samples()
+        if len(q) <= k:
+            return 0.0, 4.0  # shorter than a period: nothing to compare
+        x, y = rod.positions(body.h, q[:, 0], q[:, 1], q[:, 2:])
+        X = np.stack([x @ m, y @ m], axis=-1)
+        speeds.append(np.linalg.norm(X[k:] - X[:-k], axis=1) / (period * wave_speed))
+    scale = max(float(np.max(np.abs(speeds[-1]))), 0.01)
+    fine = float(np.max(np.abs(speeds[2] - speeds[1])))
+    coarse = float(np.max(np.abs(speeds[1] - speeds[0])))
+    ratio = coarse / fine if fine > 0 else np.inf
+    return fine / 3.0 / scale, ratio
+
+
+def _statistics(runs, scheme, refinements, estimate, ratio):
+    """What the time integrator did, for ``result.steps``."""
+    stats = [r.stepper.statistics() for r in runs]
+    out = {"scheme": scheme, "accepted": sum(s["accepted"] for s in stats),
+           "rejected": sum(s["rejected"] for s in stats),
+           "min_step": min(s["min_step"] for s in stats),
+           "max_step": max(s["max_step"] for s in stats)}
+    if scheme == "extrapolated":
+        out.update(steps_of_each_run=[s["accepted"] for s in stats], refinements=refinements,
+                   error_estimate=estimate, convergence_ratio=ratio)
+    else:
+        out.update(max_error_estimate=stats[0]["max_error_estimate"],
+                   mean_error_estimate=stats[0]["mean_error_estimate"], rtol=stats[0]["rtol"])
+    return out
+
+
+def first_bending_frequency(body):
+    """omega_1 (rad/s): the lowest free-free bending frequency of the rod, Euler-Bernoulli.
+
+    (4.730 / l)^2 sqrt(EI / rho A) with the body's mean EI and mass per length; for a tapered
+    rod this is an estimate, which is all the step bound (BENDING_RESOLUTION) needs.
+    """
+    mass_per_length = body.total_mass / body.length
+    ei = float(np.mean(body.EI)) if body.EI.size else 0.0
+    return max((4.730 / body.length) ** 2 * np.sqrt(ei / mass_per_length), 1e-12)
+
+
+def _error_weights(body, q0, frequency, wavelengths):
+    """Scales of the local error norm: the size of the motion, taken from the starting shape.
+
+    The tolerance is relative to the motion, not to the body: the angle scale theta is the
+    largest link angle of the starting (intrinsic) shape, capped at 1 rad and floored at 1e-3 rad
+    (a swimmer that barely bends is still integrated to a fixed accuracy); the length scale is
+    theta lambda / (2 pi) (= B for a small sine of wavelength lambda = l / wavelengths), and the
+    rates are 2 pi f times these. Errors of a small swimmer are thus judged against its own small
+    motion: MAS, a drift second order in the amplitude, then has about the same relative accuracy
+    at every amplitude (measured in the accuracy map).
+    """
+    theta = float(np.clip(np.max(np.abs(q0[2:])), 1e-3, 1.0))
+    size = theta * body.length / (2 * np.pi * float(wavelengths))
+    omega = 2 * np.pi * frequency
+    n = body.n_links
+    return np.concatenate([[size, size], np.full(n, theta), [omega * size, omega * size],
+                           np.full(n, omega * theta)])
+
+
+def _check_fixed_step(res, dt):
+    """Warn, or refuse, when a fixed step's own local error estimate says it cannot be trusted.
+
+    The estimate is that of the locally error-controlled scheme at DEFAULT_RTOL, averaged over
+    the run; a mean of 1 corresponds to an MAS error of about 2e-3 (relative) in the accuracy
+    map, so a step with a larger mean is warned about, and one a thousand times larger (not a
+    solution of the equations any more) refused.
+    """
+    mean = res.steps["mean_error_estimate"]
+    if not mean <= FIXED_STEP_REFUSE:
+        res.complete = False
+        raise SimulationError(
+            f"dt = {dt!r} s is far too large: the mean local error estimate is {mean:.3g} times "
+            f"the tolerance rtol = {DEFAULT_RTOL:g}, so the result is not a solution of the "
+            "equations. Leave dt unset for the default scheme, or take a smaller dt. (The "
+            "computed samples are in .result.)", res)
+    if mean > FIXED_STEP_WARN:
+        warnings.warn(
+            f"dt = {dt!r} s: the mean local error estimate is {mean:.3g} times the tolerance "
+            f"rtol = {DEFAULT_RTOL:g}, so the MAS may be off by more than 1e-3 (relative); leave "
+            "dt unset for the default (extrapolated) scheme", AccuracyWarning, stacklevel=3)
+
+
+class _Stepper:
+    """The compiled SBDF2 loop (adaptive or fixed step) for Taylor's drag or no fluid.
+
+    Keeps the step history between calls of :meth:`advance`, so a run can be continued in
+    chunks (``until_converged``) without restarting the multistep scheme.
+    """
+
+    def __init__(self, body, curvature, law, soft, weights, *, adaptive, step, tol, max_step, q0, v0):
         from anguilla import _kernels
 
-        self.soft = np.zeros(body.n_links - 1) if soft is None else np.asarray(soft, float)
         self.k = _kernels
-        self.body, self.curvature, self.law, self.dt = body, curvature, law, dt
+        self.body, self.curvature, self.law = body, curvature, law
+        self.soft = np.asarray(soft, float)
+        self.weights = np.asarray(weights, float)
+        self.adaptive, self.step, self.tol, self.max_step = adaptive, step, tol, max_step
         self.kappa = curvature.prepare(body.s_joints)
-        taylor_params = getattr(law, "taylor", None)
-        self.compiled = law is None or taylor_params is not None
-        self.taylor = taylor_params or (1.0e3, 1.0e-3, 1.0)
+        self.taylor = getattr(law, "taylor", None) or (1.0e3, 1.0e-3, 1.0)
+        m = body.n_links + 2
+        self.hist_t = np.zeros(3)
+        self.hist_q = np.zeros((3, m))
+        self.hist_v = np.zeros((3, m))
+        self.hist_q[0], self.hist_v[0] = q0, v0
+        self.n_hist = np.ones(1, dtype=np.int64)
+        # accepted, rejected, min step, max step, max estimate, sum of estimates, fixed-step origin
+        self.stats = np.array([0.0, 0.0, np.inf, 0.0, 0.0, 0.0, 0.0])
 
-    def _kappa_spec(self, t0, n_steps):
-        """Either the kappa0 grid for the compiled interpolation, or a table of kappa(t_j)."""
+    def _kappa_spec(self, t_stop):
+        """The kappa0 grid for the compiled interpolation, or a time table of (kappa, kappa_t)."""
         empty = np.zeros(0)
         c = self.curvature
         if isinstance(c, act.SineCurvature):
             grid0, grid1 = c.grid()
-            return (np.zeros((1, 1)), grid0, grid1, c.period_length, c.wave_speed,
-                    np.ascontiguousarray(c.scale(self.body.s_joints)), c.mean_curvature)
-        times = t0 + self.dt * np.arange(n_steps + 1)
-        table = np.array([self.kappa(t)[0] for t in times])
-        return table, empty, empty, 1.0, 0.0, np.ones(self.body.n_links - 1), 0.0
+            return (np.zeros((2, 1)), np.zeros((2, 1)), 0.0, 1.0, grid0, grid1, c.period_length,
+                    c.wave_speed, np.ascontiguousarray(c.scale(self.body.s_joints)), c.mean_curvature)
+        # any other activation: kappa and its rate on a uniform time grid, cubic Hermite in between
+        # (error ~ (omega dtau)^4 / 384, below 1e-10 at 2 Hz)
+        period = 1.0 / getattr(c, "frequency", None) if getattr(c, "frequency", None) else 0.5
+        spacing = min(KAPPA_TABLE_SPACING, period / 200.0)
+        t0 = self.hist_t[0]
+        reach = t_stop + 2 * (self.max_step if self.adaptive else self.step) + 2 * spacing
+        times = t0 + spacing * np.arange(int(np.ceil((reach - t0) / spacing)) + 2)
+        pairs = [self.kappa(t) for t in times]
+        table = np.array([p[0] for p in pairs], float).reshape(len(times), -1)
+        rate = np.array([p[1] for p in pairs], float).reshape(len(times), -1)
+        return table, rate, t0, spacing, empty, empty, 1.0, 0.0, np.ones(self.body.n_links - 1), 0.0
 
-    def advance(self, state, n_steps, sample_every):
-        q, v, qp, vp, has_prev, t0 = state
+    def advance(self, t_stop, sample_times):
+        """Step to t_stop; returns the samples (t, q, v) at ``sample_times`` reached and a status."""
         b = self.body
-        table, grid0, grid1, period_length, wave_speed, scale, mean = self._kappa_spec(t0, n_steps)
-        n_out = n_steps // sample_every + 1
+        table, rate, table_t0, spacing, grid0, grid1, period_length, wave_speed, scale, mean = \
+            self._kappa_spec(t_stop)
+        sample_times = np.ascontiguousarray(sample_times, float)
+        n_out = len(sample_times)
         t_out = np.zeros(n_out)
         q_out = np.zeros((n_out, b.n_links + 2))
         v_out = np.zeros((n_out, b.n_links + 2))
-        if self.compiled:
-            rho_f, mu, cn = self.taylor
-            k, status, ql, vl, qpl, vpl = self.k.run(
-                b.h, b.mass, b.inertia, b.EI, b.delta, b.a_nodes, self.law is not None,
-                rho_f, mu, cn, self.dt, n_steps, sample_every, q, v, qp, vp, has_prev, t0, table,
-                b.s_joints, grid0, grid1, period_length, wave_speed, scale, mean, self.soft,
-                t_out, q_out, v_out)
-        else:
-            if grid0.size:  # the Python loop reads a table
-                times = t0 + self.dt * np.arange(n_steps + 1)
-                table = np.array([self.kappa(t)[0] for t in times])
-            k, status, ql, vl, qpl, vpl = self._run_python(q, v, qp, vp, has_prev, t0, table,
-                                                           n_steps, sample_every, t_out, q_out, v_out)
-        new_state = (ql, vl, qpl, vpl, True, t0 + n_steps * self.dt)
-        return t_out[:k], q_out[:k], v_out[:k], status, new_state
+        rho_f, mu, cn = self.taylor
+        written, status, self.step = self.k.run(
+            b.h, b.mass, b.inertia, b.EI, b.delta, b.a_nodes, self.law is not None, rho_f, mu, cn,
+            t_stop, self.step, self.adaptive, self.tol, self.max_step, MIN_STEP, self.weights,
+            self.hist_t, self.hist_q, self.hist_v, self.n_hist, table, rate, table_t0, spacing,
+            b.s_joints, grid0, grid1, period_length, wave_speed, scale, mean, self.soft,
+            sample_times, t_out, q_out, v_out, self.stats)
+        return t_out[:written], q_out[:written], v_out[:written], status
 
-    def _run_python(self, q, v, qp, vp, has_prev, t0, table, n_steps, sample_every, t_out, q_out, v_out):
-        b, dt, kern = self.body, self.dt, self.k
-        n = b.n_links
-        size = 3 * n - 2
-        band = np.zeros((size, 2 * kern.BANDS + 1))
-        rhs = np.zeros(size)
-        vxn, vyn = np.zeros(n), np.zeros(n)
-        t_out[0], q_out[0], v_out[0] = t0, q, v
-        k = 1
-        for step in range(n_steps):
-            first = step == 0 and not has_prev
-            if first:
-                c, qs, vs, hv, hq = dt, q, v, v, q
-            else:
-                c = 2 * dt / 3
-                qs, vs = 2 * q - qp, 2 * v - vp
-                hv, hq = (4 * v - vp) / 3, (4 * q - qp) / 3
-            x, y = rod.positions(b.h, qs[0], qs[1], qs[2:])
-            vx, vy = rod.velocities(b.h, vs[0], vs[1], qs[2:], vs[2:])
-            wx, wy = self.law(x, y, vx, vy, qs[2:], t0 + (step + 1) * dt)
-            nvp = np.zeros(n)
-            nvx, nvy = kern._sbdf_step(b.h, b.mass, b.inertia, b.EI, b.delta, c, np.sin(qs[2:]),
-                                       np.cos(qs[2:]), vs[2:].copy(), hv[0], hv[1], hv[2:].copy(),
-                                       hq[2:].copy(), table[step + 1], np.asarray(wx, float),
-                                       np.asarray(wy, float), band, rhs, vxn, vyn, np.zeros(n),
-                                       np.zeros(max(n - 1, 1)), nvp, np.zeros(n), np.zeros(n),
-                                       np.zeros(max(n - 1, 1)))
-            nv = np.concatenate([[nvx, nvy], nvp])
-            nq = q + dt * nv if first else (4 * q - qp) / 3 + c * nv
-            qp, vp, q, v = q, v, nq, nv
-            if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
-                return k, 1, q, v, qp, vp
-            if (step + 1) % sample_every == 0:
-                t_out[k], q_out[k], v_out[k] = t0 + (step + 1) * dt, q, v
-                k += 1
-        return k, 0, q, v, qp, vp
+    def statistics(self):
+        """What the integrator did: steps accepted and rejected, their range, the error estimates."""
+        s = self.stats
+        return {"adaptive": bool(self.adaptive), "rtol": self.tol, "accepted": int(s[0]),
+                "rejected": int(s[1]), "min_step": float(s[2]) if s[0] else float("nan"),
+                "max_step": float(s[3]) if s[0] else float("nan"),
+                "max_error_estimate": float(s[4]),
+                "mean_error_estimate": float(s[5] / s[0]) if s[0] else float("nan")}
+
+
+def _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval, make_result):
+    """Fixed-step SBDF2 in Python, for user force laws (which the compiled loop cannot call)."""
+    from anguilla import _kernels as kern
+
+    sample_every = int(round(output_interval / dt))
+    if abs(sample_every * dt - output_interval) > 1e-9 * output_interval:
+        raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r} "
+                         "with a user force law")
+    n_steps = int(round(t_end / dt))
+    n_steps -= n_steps % sample_every
+    ev = curvature.prepare(body.s_joints)
+    b = body
+    n = b.n_links
+    size = 3 * n - 2
+    band = np.zeros((size, 2 * kern.BANDS + 1))
+    rhs = np.zeros(size)
+    vxn, vyn = np.zeros(n), np.zeros(n)
+    q, v, qp, vp = q0.copy(), v0.copy(), q0.copy(), v0.copy()
+    ts, qs_out, vs_out = [0.0], [q0.copy()], [v0.copy()]
+    for step in range(n_steps):
+        first = step == 0
+        if first:
+            c, qs, vs, hv, hq = dt, q, v, v, q
+        else:
+            c = 2 * dt / 3
+            qs, vs = 2 * q - qp, 2 * v - vp
+            hv, hq = (4 * v - vp) / 3, (4 * q - qp) / 3
+        x, y = rod.positions(b.h, qs[0], qs[1], qs[2:])
+        vx, vy = rod.velocities(b.h, vs[0], vs[1], qs[2:], vs[2:])
+        t_new = (step + 1) * dt
+        wx, wy = law(x, y, vx, vy, qs[2:], t_new)
+        nvp = np.zeros(n)
+        nvx, nvy = kern._sbdf_step(b.h, b.mass, b.inertia, b.EI, b.delta, c, np.sin(qs[2:]),
+                                   np.cos(qs[2:]), vs[2:].copy(), hv[0], hv[1], hv[2:].copy(),
+                                   hq[2:].copy(), np.asarray(ev(t_new)[0], float), np.asarray(wx, float),
+                                   np.asarray(wy, float), band, rhs, vxn, vyn, np.zeros(n),
+                                   np.zeros(max(n - 1, 1)), nvp, np.zeros(n), np.zeros(n),
+                                   np.zeros(max(n - 1, 1)))
+        nv = np.concatenate([[nvx, nvy], nvp])
+        nq = q + dt * nv if first else (4 * q - qp) / 3 + c * nv
+        qp, vp, q, v = q, v, nq, nv
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+            res = make_result(np.array(ts), np.array(qs_out), np.array(vs_out), False)
+            raise SimulationError(f"the state became non-finite near t = {ts[-1]:.4f} s "
+                                  "(try a smaller dt); the partial result is in .result", res)
+        if (step + 1) % sample_every == 0:
+            ts.append(t_new)
+            qs_out.append(q.copy())
+            vs_out.append(v.copy())
+    res = make_result(np.array(ts), np.array(qs_out), np.array(vs_out))
+    res.steps = {"adaptive": False, "rtol": float("nan"), "accepted": n_steps, "rejected": 0,
+                 "min_step": dt, "max_step": dt, "max_error_estimate": float("nan"),
+                 "mean_error_estimate": float("nan")}
+    return res
 
 
 def _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol, make_result,

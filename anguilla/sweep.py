@@ -25,7 +25,15 @@ import numpy as np
 
 from anguilla import validation
 
-__all__ = ["grid_points", "sweep", "SweepResult"]
+__all__ = ["grid_points", "sweep", "SweepResult", "SweepInterrupted"]
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a sweep: the queued points were cancelled; ``.result`` holds the finished ones."""
+
+    def __init__(self, message, result):
+        super().__init__(message)
+        self.result = result
 
 
 def grid_points(grid):
@@ -68,6 +76,8 @@ def _call(fn, point):
         out = fn(**point)
     except Exception as error:  # recorded, not raised: the sweep goes on
         return None, f"{type(error).__name__}: {error}"
+    except (SystemExit, KeyboardInterrupt) as error:  # a point's own exit does not end the sweep
+        return None, f"{type(error).__name__}: {error} (raised inside the point)"
     if not isinstance(out, dict):
         return None, f"TypeError: {getattr(fn, '__name__', fn)} returned {type(out).__name__}, not a dict"
     return out, None
@@ -180,19 +190,34 @@ def sweep(fn, grid, executor=None, *, max_workers=None, progress=None, desc="swe
         executor = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(points)))
     bar = tqdm(total=len(points), desc=desc, unit="pt")
     outcomes = [None] * len(points)
+    interrupted = False
     try:
         futures = {executor.submit(_call, fn, p): i for i, p in enumerate(points)}
-        for future in concurrent.futures.as_completed(futures):
-            i = futures[future]
-            try:
-                outcomes[i] = future.result()
-            except Exception as error:  # the executor itself failed for this point
-                outcomes[i] = (None, f"{type(error).__name__}: {error}")
-            bar.update()
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                i = futures[future]
+                try:
+                    outcomes[i] = future.result()
+                except Exception as error:  # the executor itself failed for this point
+                    outcomes[i] = (None, f"{type(error).__name__}: {error}")
+                bar.update()
+        except KeyboardInterrupt:
+            # Ctrl-C: cancel what has not started, keep what has finished
+            interrupted = True
+            for future, i in futures.items():
+                if future.done() and not future.cancelled() and outcomes[i] is None:
+                    try:
+                        outcomes[i] = future.result()
+                    except BaseException as error:
+                        outcomes[i] = (None, f"{type(error).__name__}: {error}")
+                elif not future.done():
+                    future.cancel()
     finally:
         bar.close()
         if own:
-            executor.shutdown()
+            executor.shutdown(wait=not interrupted, cancel_futures=interrupted)
+    if interrupted:
+        outcomes = [o if o is not None else (None, "cancelled (KeyboardInterrupt)") for o in outcomes]
     names = list(points[0])
     results = []
     rows = []
@@ -206,4 +231,10 @@ def sweep(fn, grid, executor=None, *, max_workers=None, progress=None, desc="swe
         row["error"] = err
         rows.append(row)
     function = f"{getattr(fn, '__module__', '?')}:{getattr(fn, '__qualname__', repr(fn))}"
-    return SweepResult(names, results, rows, dict(units or {}), {"function": function})
+    result = SweepResult(names, results, rows, dict(units or {}), {"function": function})
+    if interrupted:
+        done = sum(1 for r in rows if r["error"] != "cancelled (KeyboardInterrupt)")
+        raise SweepInterrupted(f"sweep {desc!r} interrupted: {done} of {len(points)} points "
+                               "finished; the rest were cancelled (their rows say so); the finished "
+                               "rows are in .result", result)
+    return result

@@ -4,7 +4,7 @@ This is the one module that knows the conversion factors. Multiply a value in th
 unit by the constant to get SI; divide an SI value by it to get the paper's unit, e.g.
 ``20 * units.CM`` is 0.2 m and ``speed / units.CM_PER_S`` is a speed in cm/s.
 
-The paper's own code worked in g, cm and ms (NOTES.md); only the presentation units cm, s,
+The paper's own code worked in g, cm and ms (docs/readings.md#units); only the presentation units cm, s,
 MPa and g/cm^3 appear in the notebooks.
 """
 CM = 1.0e-2  #: metre per centimetre

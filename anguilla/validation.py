@@ -11,7 +11,7 @@ import numbers
 
 import numpy as np
 
-__all__ = ["real", "integer", "choice", "real_array", "boolean"]
+__all__ = ["real", "integer", "choice", "real_array", "boolean", "sequence", "known_parameters"]
 
 
 def _fmt_range(low, high, low_open, high_open):
@@ -44,7 +44,9 @@ def real(name, value, low=None, high=None, *, low_open=False, high_open=False) -
 
 def integer(name, value, low=None, high=None) -> int:
     """Return ``value`` as an int in ``[low, high]`` or raise ``ValueError``."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} = {value!r} must be an integer, not a boolean")
+    if not isinstance(value, numbers.Integral):
         if isinstance(value, numbers.Real) and float(value).is_integer():
             value = int(value)  # 40.0 from a YAML file is fine
         else:
@@ -90,3 +92,37 @@ def real_array(name, value, low=None, high=None, *, low_open=False, high_open=Fa
             f"{_fmt_range(low, high, low_open, high_open)}"
         )
     return arr
+
+
+def sequence(name, value):
+    """Return ``value`` as a list if it is a list or tuple (a YAML list), else raise ``ValueError``."""
+    if isinstance(value, (list, tuple)):
+        return list(value)
+    raise ValueError(f"{name} = {value!r} must be a list, e.g. {name}: [{value!r}] in YAML")
+
+
+def known_parameters(namespace, declared):
+    """Raise ``ValueError`` if papermill injected a parameter the notebook does not declare.
+
+    Papermill only warns about an undeclared parameter (a misspelt ``-p reccompute True``
+    silently runs with the default). The notebooks call this first in their checking cell, with
+    their globals and the names of their parameters cell (a list or a space-separated string).
+    The injected values are found in IPython's input history: papermill runs its cell, headed
+    "# Parameters", just before this one. Outside papermill (JupyterLab, nbval) there is nothing
+    to check.
+    """
+    import re
+
+    declared = set(declared.split() if isinstance(declared, str) else declared)
+    history = namespace.get("In")
+    if not isinstance(history, list) or len(history) < 2:
+        return
+    previous = history[-2]
+    if not isinstance(previous, str) or not previous.startswith("# Parameters"):
+        return
+    injected = re.findall(r"^([A-Za-z_]\w*) = ", previous, re.M)
+    unknown = sorted(set(injected) - declared)
+    if unknown:
+        raise ValueError(f"unknown parameter{'s' if len(unknown) > 1 else ''} "
+                         f"{', '.join(map(repr, unknown))}: this notebook's parameters are "
+                         f"{', '.join(sorted(declared))}")

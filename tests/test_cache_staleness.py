@@ -25,3 +25,9 @@ def test_cached_sweep_is_not_stale(name):
     for key in result.results:
         if isinstance(row.get(key), float) and math.isfinite(row[key]):
             assert fresh[key] == pytest.approx(row[key], rel=1e-6, abs=1e-9), (name, key)
+
+
+def test_every_sweep_is_listed_in_the_data_readme():
+    readme = (Path(cache.DATA_DIR) / "README.md").read_text()
+    for name in FILES:
+        assert f"`{name}.json`" in readme, f"data/{name}.json is not listed in data/README.md"

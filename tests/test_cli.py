@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 import nbformat
+import numpy as np
 import pytest
 from nbformat.v4 import new_code_cell, new_notebook
 
@@ -151,3 +152,20 @@ def test_bench_runs_and_prints_its_table():
     text = stream.getvalue()
     assert "speed-up vs baseline" in text and "first call in a fresh process" in text
     assert [r["n_links"] for r in rows] == [10, 40] and rows[1]["speedup"] > 1
+
+
+def test_work_precision_bench_prints_and_plots(tmp_path):
+    import io
+
+    from anguilla import bench
+
+    stream = io.StringIO()
+    rows = bench.work_precision(cases=((0.025, "base"),), t_end=1.0, repeats=1, stream=stream,
+                                figure=str(tmp_path / "wp.png"),
+                                setups=[("default", {"coarse_step": 1e-3}), ("fixed dt", {"dt": 5e-4})],
+                                scipy_setups=[("BDF", 1e-5)])
+    text = stream.getvalue()
+    assert "work-precision, base" in text and "scipy BDF rtol 1e-05" in text
+    assert {r["family"] for r in rows} == {"default", "fixed dt", "scipy BDF"}
+    assert all(np.isfinite(r["error"]) for r in rows)
+    assert (tmp_path / "wp.png").stat().st_size > 1000

@@ -109,6 +109,33 @@ def test_bad_papermill_parameter_gives_clear_error_naming_it(tmp_path):
     assert "ValueError: n_points = -5 is out of range: allowed [10, 100000]" in outcome.message
 
 
+@pytest.mark.parametrize("params,message", [
+    ({"n_pointz": 50}, "ValueError: unknown parameter 'n_pointz': this notebook's parameters are"),
+    ({"P_values": 3000}, "ValueError: P_values = 3000 must be a list"),
+    ({"n_points": True}, "ValueError: n_points = True must be an integer, not a boolean"),
+])
+def test_misspelt_or_mistyped_papermill_parameters_fail_naming_them(params, message, tmp_path):
+    import papermill as pm
+
+    name = "2.2-taylor-swimming-diagrams.ipynb"
+    with pytest.raises(pm.PapermillExecutionError) as err:  # plain papermill, as a user runs it
+        pm.execute_notebook(str(NOTEBOOKS / name), str(tmp_path / name), kernel_name="python3",
+                            parameters=dict(params, figure_dir=str(tmp_path)), progress_bar=False,
+                            cwd=str(NOTEBOOKS))
+    assert message.split(": ", 1)[1] in str(err.value)
+
+
+def test_checking_cells_declare_exactly_the_parameters():
+    for path in sorted(NOTEBOOKS.glob("*.ipynb")):
+        nb = nbformat.read(path, as_version=4)
+        names = sorted(papermill.inspect_notebook(str(path)))
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        found = re.search(r'check\.known_parameters\(globals\(\), ((?:"[^"]*"\s*)+)\)', code[1].source)
+        assert found, f"{path.name}: the checking cell must call check.known_parameters first"
+        declared = " ".join(re.findall(r'"([^"]*)"', found.group(1))).split()
+        assert sorted(declared) == names, path.name
+
+
 def test_full_reproduction_recomputes_cached_sweeps():
     # `python -m anguilla reproduce` passes recompute=True to every notebook that declares it
     declared = {p.name: reproduce._declared(p) for p in reproduce.resolve([])}

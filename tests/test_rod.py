@@ -80,8 +80,8 @@ def test_compiled_loop_equals_python_loop_with_the_same_drag():
     body = bodymod.make_body(n_links=10)
     plain = simulation.taylor_drag_law(body)
     law = lambda *args: plain(*args)  # noqa: E731
-    a = anguilla.simulate(n_links=10, t_end=0.2)
-    b = anguilla.simulate(n_links=10, t_end=0.2, fluid=law)
+    a = anguilla.simulate(n_links=10, t_end=0.2, dt=5e-4)
+    b = anguilla.simulate(n_links=10, t_end=0.2, dt=5e-4, fluid=law)
     # the same arithmetic in another order: round-off only (angles are O(1), 400 steps)
     np.testing.assert_allclose(a.phi, b.phi, rtol=0, atol=1e-10)
     np.testing.assert_allclose(a.com, b.com, rtol=0, atol=1e-12)
@@ -230,13 +230,30 @@ def test_intrinsic_sine_curvature_integrates_to_the_sine():
     (dict(activation="sine"), r"activation = 'sine' is not one of"),
     (dict(amplitude=0.06), r"amplitude = 0\.06 is out of range: allowed \[0\.0, 0\.05\)"),
     (dict(dt=0.0), r"dt = 0\.0"),
-    (dict(output_interval=0.0012), r"must be a multiple of dt"),
+    (dict(output_interval=0.1), r"output_interval = 0\.1 s must resolve the activation period"),
+    (dict(n_links=10, fluid=lambda *a: (0, 0), dt=4e-4, output_interval=1e-3), r"must be a multiple of dt"),
+    (dict(fluid=lambda *a: (0, 0)), r"a user force law \(fluid = callable\) runs with a fixed step"),
+    (dict(dt=1e-3, rtol=1e-6), r"give one of them"),
+    (dict(atol=1e-6), r"atol = 1e-06 is used only by the scipy methods"),
+    (dict(max_step=1e-3), r"max_step = 0\.001 is an option of the locally error-controlled step"),
+    (dict(method="RK45", dt=1e-3), r"dt = 0\.001 is the step of method = 'sbdf2'"),
+    (dict(frequency=1e4, t_end=0.01), r"output_interval = 0\.001 s must resolve"),
+    (dict(initial_state=5), r"initial_state = 5 must be a dict"),
+    (dict(initial_state={"q": "abc"}), r"initial_state\['q'\] and \['v'\] must be arrays"),
+    (dict(prescribed_shape="sine", method="RK45"), r"method = 'RK45' cannot be used with prescribed_shape"),
+    (dict(prescribed_shape="sine", ends="periodic"), r"ends = 'periodic' cannot be used with prescribed_shape"),
+    (dict(prescribed_shape="sine", softening=True), r"softening = True cannot be used with prescribed_shape"),
+    (dict(prescribed_shape="sine", initial_state={"q": [0]}), r"with prescribed_shape it must be"),
+    (dict(n_links=100000), r"n_links = 100000, t_end = 10\.0 s .* GiB of samples"),
+    (dict(coarse_step=1e-3, dt=1e-3), r"coarse_step = 0\.001 is an option of the default"),
+    (dict(coarse_step=1e-3, method="Radau"), r"coarse_step = 0\.001 is an option of method = 'sbdf2'"),
     (dict(method="euler"), r"method = 'euler'"),
     (dict(fluid="water"), r"fluid = 'water' must be True, False or a force law"),
     (dict(softening=True, method="RK45"), r"softening = True is supported with method = 'sbdf2'"),
     (dict(muscle_arm=0.0), r"muscle_arm = 0\.0"),
 ])
 def test_invalid_input_raises_before_any_work(kwargs, match):
+    # (n_links = 40.0 from a YAML file is an integer: accepted below)
     with pytest.raises(ValueError, match=match):
         anguilla.simulate(**kwargs)
 
@@ -247,7 +264,7 @@ def test_divergence_raises_simulation_error_with_partial_result():
         return w, w
 
     with pytest.raises(anguilla.SimulationError, match="non-finite") as err:
-        anguilla.simulate(n_links=6, t_end=0.2, fluid=exploding)
+        anguilla.simulate(n_links=6, t_end=0.2, dt=5e-4, fluid=exploding)
     partial = err.value.result
     assert partial is not None and not partial.complete
     assert 0.04 < partial.t[-1] < 0.06
@@ -396,3 +413,21 @@ def test_alternative_speed_and_time_definitions():
     assert along_x == pytest.approx(res.mas * abs(np.cos(res.heading)), rel=1e-9)
     with pytest.raises(ValueError, match=r"band = 0\.0"):
         res.time_to_reach(0.0)
+
+
+def test_compiled_right_hand_side_equals_the_numpy_accelerations():
+    rng = np.random.default_rng(3)
+    body = bodymod.make_body(n_links=13, taper=0.4)
+    phi, phid, vx1, vy1, kappa = _random_state(13, rng)
+    y = np.concatenate([[0.01, -0.02], phi, [vx1, vy1], phid])
+    out = _kernels.rhs(body.h, body.mass, body.inertia, body.EI, body.delta, body.a_nodes, True,
+                       1e3, 1e-3, 1.0, y, kappa, np.zeros_like(y))
+    ax, ay, aphi = rod.accelerations(body, phi, phid, vx1, vy1, kappa, _drag_law(body))
+    np.testing.assert_allclose(out[:15], y[15:], rtol=0, atol=0)
+    scale = np.abs(aphi).max()
+    np.testing.assert_allclose(out[17:], aphi, rtol=0, atol=1e-11 * scale)
+    assert abs(out[15] - ax) < 1e-11 * max(1, abs(ax)) * 1e3 and abs(out[16] - ay) < 1e-11 * max(1, abs(ay)) * 1e3
+
+
+def test_integral_floats_are_accepted_as_integers():
+    assert anguilla.simulate(n_links=12.0, t_end=0.6).body.n_links == 12

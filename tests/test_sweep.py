@@ -69,7 +69,7 @@ def test_cache_hit_miss_mismatch_and_corruption(tmp_path):
     b = cache.cached_sweep("demo", point, grid, directory=tmp_path, report=said.append)
     assert "loaded" in said[-1] and b.rows == a.rows  # hit
     cache.cached_sweep("demo", point, {"x": [1.0, 9.0]}, directory=tmp_path, report=said.append)
-    assert "does not match (parameters or function changed)" in said[-2]  # miss: other grid
+    assert "does not match (parameters or function differ)" in said[-2]  # miss: other grid
     cache.cached_sweep("demo", point, {"x": [1.0, 9.0]}, directory=tmp_path, report=said.append,
                        recompute=True)
     assert "recompute=True" in said[-2]
@@ -84,3 +84,116 @@ def test_cache_hit_miss_mismatch_and_corruption(tmp_path):
     (tmp_path / "demo.json").write_text("{not json")
     with pytest.raises(cache.CacheError, match="not valid JSON"):
         cache.load("demo", tmp_path)
+
+
+def test_edited_provenance_is_detected(tmp_path):
+    cache.cached_sweep("demo", point, {"x": [1.0, 4.0]}, directory=tmp_path, report=lambda m: None)
+    original = (tmp_path / "demo.json").read_text()
+    for field, value in (("grid", {"x": [1.0, 5.0]}), ("version", "9.9"), ("function", "x:y"),
+                         ("name", "other")):
+        doc = json.loads(original)
+        doc[field] = value  # key and rows left alone
+        (tmp_path / "demo.json").write_text(json.dumps(doc))
+        with pytest.raises(cache.CacheError, match="was edited"):
+            cache.load("demo", tmp_path)
+
+
+def test_committed_data_is_written_only_by_the_maintainer(tmp_path, monkeypatch):
+    committed, build = tmp_path / "data", tmp_path / "build" / "data"
+    monkeypatch.setattr(cache, "DATA_DIR", committed)
+    monkeypatch.setattr(cache, "BUILD_DATA_DIR", build)
+    monkeypatch.delenv(cache.MAINTAINER_FLAG, raising=False)
+    said = []
+    monkeypatch.setenv(cache.MAINTAINER_FLAG, "1")
+    cache.cached_sweep("demo", point, {"x": [1.0, 4.0]}, directory=committed, report=said.append)
+    before = (committed / "demo.json").read_text()
+    monkeypatch.delenv(cache.MAINTAINER_FLAG)
+    # other parameters (a papermill experiment): written to build/data, the committed file kept
+    cache.cached_sweep("demo", point, {"x": [9.0]}, directory=committed, report=said.append)
+    assert "wrote build/data/demo.json" in said[-1] and "committed data/demo.json is unchanged" in said[-1]
+    assert (committed / "demo.json").read_text() == before and (build / "demo.json").exists()
+    # the experiment again: loaded from build/data; the defaults: still from data/
+    cache.cached_sweep("demo", point, {"x": [9.0]}, directory=committed, report=said.append)
+    assert said[-1].startswith("cache: loaded build/data/demo.json")
+    cache.cached_sweep("demo", point, {"x": [1.0, 4.0]}, directory=committed, report=said.append)
+    assert said[-1].startswith("cache: loaded data/demo.json")
+    # recompute=True (reproduce) writes to build/data too
+    cache.cached_sweep("demo", point, {"x": [1.0, 4.0]}, directory=committed, report=said.append,
+                       recompute=True)
+    assert (committed / "demo.json").read_text() == before
+    # a truncated committed file: warned about, not used, not overwritten
+    (committed / "demo.json").write_text(before[:100])
+    with pytest.warns(UserWarning, match="corrupted .* left as it is"):
+        cache.cached_sweep("demo", point, {"x": [1.0, 4.0]}, directory=committed, report=said.append)
+    assert (committed / "demo.json").read_text() == before[:100]
+
+
+def test_committed_figures_are_written_only_by_the_maintainer(tmp_path, monkeypatch):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from anguilla import style
+
+    monkeypatch.setattr(style, "COMMITTED_FIGURES", tmp_path / "figures")
+    monkeypatch.setattr(style, "BUILD_FIGURES", tmp_path / "build")
+    monkeypatch.delenv("ANGUILLA_MAINTAINER", raising=False)
+    fig = plt.figure()
+    assert style.save(fig, "a", tmp_path / "figures") == tmp_path / "build" / "a.png"
+    assert style.save(fig, "b", tmp_path / "elsewhere") == tmp_path / "elsewhere" / "b.png"
+    monkeypatch.setenv("ANGUILLA_MAINTAINER", "1")
+    assert style.save(fig, "c", tmp_path / "figures") == tmp_path / "figures" / "c.png"
+    plt.close(fig)
+
+
+def test_reproduction_comparison_with_a_tolerance(tmp_path):
+    from anguilla import reproduce
+
+    new, old = tmp_path / "new", tmp_path / "old"
+    for d in (new, old):
+        cache.cached_sweep("demo", point, {"x": [1.0, 4.0]}, directory=d, report=lambda m: None)
+    (c,) = reproduce.compare_sweeps(["demo"], new, old)
+    assert c.ok and c.rows == 2 and c.max_relative_difference == 0.0
+    doc = json.loads((new / "demo.json").read_text())
+    doc["table"]["rows"][1]["root"] *= 1 + 1e-6
+    doc["table_sha256"] = cache._rows_hash(doc["table"])
+    (new / "demo.json").write_text(json.dumps(doc))
+    (c,) = reproduce.compare_sweeps(["demo"], new, old)
+    assert not c.ok and 5e-7 < c.max_relative_difference < 2e-6
+    assert "DIFFERS" in reproduce.comparison_table([c]) and "tolerance 1e-09" in reproduce.comparison_table([c])
+
+
+def _slow(x):
+    import time
+    time.sleep(x)
+    return {"x": x}
+
+
+def _exits(x):
+    if x == 2:
+        raise SystemExit(3)
+    return {"x": x}
+
+
+def test_system_exit_inside_a_point_does_not_lose_the_sweep():
+    res = sweep.sweep(_exits, {"x": [1, 2, 3]}, max_workers=1)
+    assert [r["x"] for r in res.ok] == [1, 3]
+    assert res.failed[0]["error"].startswith("SystemExit: 3")
+
+
+def test_ctrl_c_cancels_queued_points_promptly_and_keeps_finished_ones():
+    import signal
+    import threading
+    import time
+
+    # interrupt the main thread 1.5 s into a sweep of 1 fast and 20 slow points on one worker
+    timer = threading.Timer(1.5, lambda: signal.raise_signal(signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(sweep.SweepInterrupted, match=r"interrupted: \d+ of 21 points finished") as stop:
+        sweep.sweep(_slow, {"x": [0.01] + [1.0] * 20}, max_workers=1)
+    elapsed = time.monotonic() - start
+    assert elapsed < 5.0  # not the 20 s the queued points would take
+    rows = stop.value.result.rows
+    assert rows[0]["error"] is None and rows[0]["x"] == 0.01
+    assert any(r["error"] == "cancelled (KeyboardInterrupt)" for r in rows)

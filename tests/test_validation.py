@@ -36,3 +36,19 @@ def test_real_array_names_the_first_bad_element():
         v.real_array("a", [[1.0, np.nan]])
     with pytest.raises(ValueError, match=r"must be a real number or an array"):
         v.real_array("a", ["x"])
+
+
+def test_sequence_and_known_parameters():
+    from anguilla import validation
+
+    assert validation.sequence("xs", (1, 2)) == [1, 2]
+    with pytest.raises(ValueError, match=r"P_values = 3000 must be a list"):
+        validation.sequence("P_values", 3000)
+    injected = "# Parameters\nreccompute = True\nn_links = 4\n"
+    ns = {"In": ["", injected, "current cell"]}
+    with pytest.raises(ValueError, match=r"unknown parameter 'reccompute': this notebook's parameters are "
+                                         r"n_links, recompute"):
+        validation.known_parameters(ns, "n_links recompute")
+    validation.known_parameters({"In": ["", "# Parameters\nn_links = 4\n", "x"]}, ["n_links"])
+    validation.known_parameters({"In": ["", "x = 1", "y"]}, [])  # not run by papermill
+    validation.known_parameters({}, [])
