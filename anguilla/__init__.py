@@ -27,9 +27,9 @@ __version__ = "0.2.0"
 
 _SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
                "paper", "body", "activation", "rod", "simulation", "muscle", "prescribed",
-               "sweep", "cache", "experiments")
+               "sweep", "cache", "experiments", "intrinsic", "linearised", "bench", "reproduce")
 _EXPORTS = {"simulate": "simulation", "SimulationResult": "simulation",
-            "SimulationError": "simulation"}
+            "SimulationError": "simulation", "AccuracyWarning": "simulation"}
 
 
 def __getattr__(name):

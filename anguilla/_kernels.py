@@ -21,6 +21,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from anguilla.taylor import TANGENTIAL_COEFFICIENT  # a compile-time constant of taylor_drag
+
 BANDS = 3  # sub- and super-diagonals of the reduced system (see assemble)
 
 
@@ -143,7 +145,7 @@ def taylor_drag(vx, vy, sin_phi, cos_phi, radius, rho_f, mu, cn, wx, wy):
         a = radius[i]
         avn = abs(vn)
         fn = rho_f * a * cn * avn * vn + np.sqrt(8.0 * rho_f * a * mu * avn) * vn
-        ft = 2.7 * np.sqrt(2.0 * rho_f * a * mu * avn) * vt
+        ft = TANGENTIAL_COEFFICIENT * np.sqrt(2.0 * rho_f * a * mu * avn) * vt
         wx[i] = fn * s - ft * c
         wy[i] = -fn * c - ft * s
 

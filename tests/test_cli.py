@@ -169,3 +169,13 @@ def test_work_precision_bench_prints_and_plots(tmp_path):
     assert {r["family"] for r in rows} == {"default", "fixed dt", "scipy BDF"}
     assert all(np.isfinite(r["error"]) for r in rows)
     assert (tmp_path / "wp.png").stat().st_size > 1000
+
+
+def test_every_module_is_reachable_from_the_package():
+    import pkgutil
+
+    names = {m.name for m in pkgutil.iter_modules(anguilla.__path__) if not m.name.startswith("_")}
+    names -= {"cli"}  # the command line is python -m anguilla
+    for name in sorted(names):
+        assert getattr(anguilla, name).__name__ == f"anguilla.{name}"
+    assert anguilla.AccuracyWarning.__name__ == "AccuracyWarning"
