@@ -371,6 +371,20 @@ def _orbit_integrals(k, L, method):
     return C, S
 
 
+def _check_eta0(eta0):
+    """eta0 must be finite: an mpf, a real number or an array of them (ValueError naming it)."""
+    if isinstance(eta0, mpmath.mpf):
+        if not mpmath.isfinite(eta0):
+            raise ValueError(f"eta0 = {eta0} must be finite")
+        return
+    arr = np.asarray(eta0, dtype=object)
+    if arr.dtype == object and any(isinstance(x, mpmath.mpf) for x in arr.flat):
+        if not all(isinstance(x, mpmath.mpf) and mpmath.isfinite(x) for x in arr.flat):
+            raise ValueError("eta0 must hold finite mpf values only")
+        return
+    validation.real_array("eta0", eta0)
+
+
 def melnikov(eta0, k, amplitude=1.0, period=None, method="quadrature", dps=None):
     """The Melnikov function (24) for the forcing h(eta) = A sin(2 pi eta / L).
 
@@ -403,6 +417,7 @@ def melnikov(eta0, k, amplitude=1.0, period=None, method="quadrature", dps=None)
     float, ndarray, mpf or object array
     """
     validation.choice("method", method, METHODS)
+    _check_eta0(eta0)
     amplitude_f = amplitude if isinstance(amplitude, mpmath.mpf) else \
         validation.real("amplitude", amplitude)
     with _ctx(dps):
@@ -447,6 +462,7 @@ def melnikov_eq27(eta0, k, amplitude=1.0, nome="correct", dps=None):
     ``nome`` selects the reading of (67) (see :func:`nome_variant`); with ``"correct"`` this
     equals :func:`melnikov` at the resonant period to full precision.
     """
+    _check_eta0(eta0)
     amplitude_f = amplitude if isinstance(amplitude, mpmath.mpf) else \
         validation.real("amplitude", amplitude)
     with _ctx(dps):

@@ -75,6 +75,8 @@ def real_array(name, value, low=None, high=None, *, low_open=False, high_open=Fa
 
     The message names the first offending element.
     """
+    if value is None or isinstance(value, (str, bytes, bool, np.bool_)):
+        raise ValueError(f"{name} = {value!r} must be a real number or an array of them")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):

@@ -1,0 +1,131 @@
+"""Bad input, as a new user would try it: every case a clear error naming what is wrong.
+
+Library calls raise ``ValueError`` (or ``SimulationError``) with a message naming the parameter
+and its value; CLI calls exit with code 2 and one ``error:`` line on stderr, no traceback.
+Papermill parameters are in tests/test_notebooks.py (unknown names, lists, booleans, ranges).
+"""
+import io
+from contextlib import redirect_stderr, redirect_stdout
+
+import numpy as np
+import pytest
+
+import anguilla
+from anguilla import (activation, body, cli, cnoidal, experiments, linearised, muscle, simulation,
+                      sweep, taylor, validation)
+
+nan, inf = float("nan"), float("inf")
+sim = anguilla.simulate
+
+LIBRARY = [
+    # the simulator
+    (lambda: sim(n_links=1), r"n_links = 1 is out of range"),
+    (lambda: sim(n_links=40.5), r"n_links = 40\.5 must be an integer"),
+    (lambda: sim(n_links=True), r"n_links = True must be an integer, not a boolean"),
+    (lambda: sim(n_links=100000), r"GiB of samples"),
+    (lambda: sim(amplitude=None), r"amplitude = None must be a real number"),
+    (lambda: sim(amplitude="abc"), r"amplitude = 'abc' must be a real number"),
+    (lambda: sim(amplitude=0.06), r"amplitude = 0\.06 is out of range"),
+    (lambda: sim(t_end=-1.0), r"t_end = -1\.0 is out of range"),
+    (lambda: sim(t_end=inf), r"t_end = inf must be finite"),
+    (lambda: sim(frequency=0.0), r"frequency = 0\.0 is out of range"),
+    (lambda: sim(frequency=1e4, t_end=0.01), r"output_interval = 0\.001 s must resolve"),
+    (lambda: sim(output_interval=0.2), r"output_interval = 0\.2 s must resolve"),
+    (lambda: sim(dt=-1e-3), r"dt = -0\.001 is out of range"),
+    (lambda: sim(dt=0.01, t_end=2.0), r"dt = 0\.01 s is far too large"),
+    (lambda: sim(rtol=1.0), r"rtol = 1\.0 is out of range"),
+    (lambda: sim(rtol=1e-6, dt=1e-3), r"give one of them"),
+    (lambda: sim(atol=1e-8), r"atol = 1e-08 is used only by the scipy methods"),
+    (lambda: sim(coarse_step=0.0), r"coarse_step = 0\.0 is out of range"),
+    (lambda: sim(max_step=1e-3), r"max_step = 0\.001 is an option of the locally"),
+    (lambda: sim(mean_curvature=nan), r"mean_curvature = nan must be finite"),
+    (lambda: sim(ends="closed"), r"ends = 'closed' is not one of"),
+    (lambda: sim(method="euler"), r"method = 'euler' is not one of"),
+    (lambda: sim(method="RK45", dt=1e-3), r"dt = 0\.001 is the step of method = 'sbdf2'"),
+    (lambda: sim(activation="sine"), r"activation = 'sine' is not one of"),
+    (lambda: sim(initial_state=[1, 2]), r"initial_state = \[1, 2\] must be a dict"),
+    (lambda: sim(initial_state={"q": [0.0]}), r"initial_state must hold finite 'q' and 'v' of shape"),
+    (lambda: sim(taper=-0.1), r"taper = -0\.1 is out of range"),
+    (lambda: sim(until_converged="yes"), r"until_converged = 'yes' must be True or False"),
+    (lambda: sim(softening=1), r"softening = 1 must be True or False"),
+    (lambda: sim(mas_tolerance=0.0), r"mas_tolerance = 0\.0 is out of range"),
+    (lambda: sim(viscosity=0.0), r"viscosity = 0\.0 is out of range"),
+    (lambda: sim(fluid_density=-1.0), r"fluid_density = -1\.0 is out of range"),
+    (lambda: sim(youngs_modulus=0.0), r"youngs_modulus = 0\.0"),
+    (lambda: sim(height=-0.01), r"height = -0\.01"),
+    (lambda: sim(wavelengths=0.0), r"wavelengths = 0\.0"),
+    (lambda: sim(fluid=lambda *a: (0, 0)), r"a user force law \(fluid = callable\) runs with a fixed step"),
+    (lambda: sim(prescribed_shape="circle"), r"prescribed_shape = 'circle' is not one of"),
+    (lambda: sim(prescribed_shape="sine", softening=True), r"softening = True cannot be used"),
+    (lambda: sim(muscle_arm=2.0), r"muscle_arm = 2\.0 is out of range"),
+    # results of a run
+    (lambda: sim(n_links=6, t_end=0.6).shapes([0.1], frame="body"), r"frame = 'body' is not one of"),
+    (lambda: sim(n_links=6, t_end=0.6).shapes([5.0]), r"times = 5\.0 .* is not allowed"),
+    (lambda: sim(n_links=6, t_end=0.6).time_to_reach(band=0.0), r"band = 0\.0 is out of range"),
+    (lambda: sim(n_links=6, t_end=0.6).energy_errors(rule="simpson"), r"rule = 'simpson' is not one of"),
+    # Taylor's drag and the cnoidal waves
+    (lambda: taylor.swimming_speed(None, P=89.44), r"b_over_lambda = None must be a real number"),
+    (lambda: taylor.swimming_speed(0.15, P=-1.0), r"P = -1\.0 is not allowed"),
+    (lambda: taylor.swimming_speed(0.15, P=89.44, frame="lab"), r"frame = 'lab' is not one of"),
+    (lambda: cnoidal.melnikov(nan, k=0.7), r"eta0 = nan is not allowed"),
+    (lambda: cnoidal.melnikov("abc", k=0.7), r"eta0 = 'abc' must be a real number"),
+    (lambda: cnoidal.melnikov(0.3, k=1.5), r"k \(elliptic modulus\) = 1\.5 is out of range"),
+    (lambda: cnoidal.melnikov(0.3, k=0.7, method="simpson"), r"method = 'simpson' is not one of"),
+    # muscles, activations, bodies, experiments, sweeps
+    (lambda: muscle.MuscleActivation(amplitude=-1.0), r"amplitude = -1\.0 is out of range"),
+    (lambda: muscle.MuscleActivation(duty_cycle=2.0), r"duty_cycle = 2\.0 is out of range"),
+    (lambda: activation.CallableCurvature(5), r"activation = 5 must be callable"),
+    (lambda: body.make_body(circular="no"), r"circular = 'no' must be True or False"),
+    (lambda: body.make_body(taper=1.0), r"taper = 1\.0 is out of range"),
+    (lambda: experiments.amplitude_for("sine", -0.1, 0.2), r"b_over_lambda = -0\.1 is out of range"),
+    (lambda: experiments.amplitude_for("circle", 0.1, 0.2), r"'circle' is not one of"),
+    (lambda: linearised.measure_mode(mode=0), r"mode = 0 is out of range"),
+    (lambda: sweep.grid_points({}), r"grid = \{\} is empty"),
+    (lambda: sweep.sweep(abs, {"x": []}), r"grid\['x'\] is empty"),
+    (lambda: validation.sequence("P_values", 3000), r"P_values = 3000 must be a list"),
+]
+
+
+@pytest.mark.parametrize("call,match", LIBRARY, ids=[f"lib{i}" for i in range(len(LIBRARY))])
+def test_library_bad_input_is_a_clear_error(call, match):
+    with pytest.raises((ValueError, simulation.SimulationError), match=match):
+        call()
+
+
+CLI = [
+    (["simulate", "--n-links", "1"], r"n_links = 1 is out of range"),
+    (["simulate", "--t-end", "-1"], r"t_end = -1\.0 is out of range"),
+    (["simulate", "--dt", "0"], r"dt = 0\.0 is out of range"),
+    (["simulate", "--rtol", "5"], r"rtol = 5\.0 is out of range"),
+    (["simulate", "--rtol", "1e-6", "--dt", "1e-3"], r"give one of them"),
+    (["simulate", "--amplitude", "0.06"], r"amplitude = 0\.06 is out of range"),
+    (["simulate", "--taper", "1.0"], r"taper = 1\.0 is out of range"),
+    (["simulate", "--frequency", "1e4", "--t-end", "0.01"], r"must resolve the activation period"),
+    (["simulate", "--output", "/nonexistent/d/x.npz"], r"the folder '/nonexistent/d' does not exist"),
+    (["simulate", "--activation", "sine"], r"invalid choice: 'sine'"),
+    (["simulate", "--n-links", "forty"], r"invalid int value: 'forty'"),
+    (["refresh", "nosuch"], r"nosuch"),
+    (["reproduce", "nosuch"], r"nosuch"),
+    (["reproduce", "--jobs", "0"], r"--jobs = 0 must be >= 1"),
+    (["reproduce", "--cell-timeout", "0"], r"--cell-timeout = 0\.0 must be > 0"),
+    (["bench", "--bogus"], r"unrecognised arguments: --bogus|unrecognized arguments: --bogus"),
+]
+
+
+@pytest.mark.parametrize("argv,match", CLI, ids=[" ".join(a) for a, _ in CLI])
+def test_cli_bad_input_is_one_error_line_and_exit_code_2(argv, match):
+    import re
+
+    out, err = io.StringIO(), io.StringIO()
+    if argv[0] in ("simulate", "reproduce", "refresh", "bench") and argv[0] != "bench":
+        argv = argv + ["--no-venv"]
+    with redirect_stdout(out), redirect_stderr(err):
+        try:
+            code = cli.main(argv)
+        except SystemExit as stop:  # argparse
+            code = stop.code
+    text = err.getvalue()
+    assert code == 2, (code, text)
+    assert "Traceback" not in text
+    assert re.search(match, text), text
+    assert [line for line in text.splitlines() if line.startswith("error:") or ": error:" in line]
