@@ -178,8 +178,13 @@ def scipy_run(method, rtol, amplitude=0.025, t_end=10.0, n_links=40):
     def f(t, y):
         return _kernels.rhs(*args, y, ev(t)[0], np.empty_like(y))
 
-    sol = integrate.solve_ivp(f, (0.0, t_end), np.concatenate([q0, v0]), method=method, rtol=rtol,
-                              atol=rtol * 1e-2, t_eval=np.arange(0.0, t_end + 5e-4, 1e-3))
+    import warnings
+
+    with warnings.catch_warnings():  # scipy's finite-difference Jacobian probes overflow harmlessly
+        warnings.simplefilter("ignore", RuntimeWarning)
+        sol = integrate.solve_ivp(f, (0.0, t_end), np.concatenate([q0, v0]), method=method,
+                                  rtol=rtol, atol=rtol * 1e-2,
+                                  t_eval=np.arange(0.0, t_end + 5e-4, 1e-3))
     if not sol.success:
         return float("nan")
     return _mas_of(sol.t, sol.y[: n_links + 2].T, body)

@@ -62,20 +62,45 @@ def run_notebook(source, output, parameters=None, cell_timeout=600, kernel="pyth
     """
     import papermill
 
+    import os
+
     source, output = Path(source), Path(output)
     start = time.perf_counter()
+    declared = _declared(source)
+    unknown = sorted(set(parameters or {}) - declared)
+    if unknown:
+        return Outcome(source.name, False, 0.0, str(output),
+                       f"{source.name}: unknown parameter(s) {', '.join(map(repr, unknown))}; its "
+                       f"parameters are {', '.join(sorted(declared))}")
+    # the kernel's own chatter (its TCP warning, tracebacks when a timeout kills it) goes to a log
+    # beside the executed copy instead of the terminal: the kernel inherits this process's stderr
+    output.parent.mkdir(parents=True, exist_ok=True)
+    log_path = output.with_name(output.stem + ".kernel.log")
+    saved = os.dup(2)
     try:
-        papermill.execute_notebook(
-            str(source),
-            str(output),
-            parameters=dict(parameters or {}),
-            kernel_name=kernel,
-            execution_timeout=cell_timeout,
-            progress_bar=False,
-            log_output=False,
-            cwd=str(source.parent),
-        )
+        with open(log_path, "w") as log:
+            os.dup2(log.fileno(), 2)
+            try:
+                papermill.execute_notebook(
+                    str(source),
+                    str(output),
+                    parameters=dict(parameters or {}),
+                    kernel_name=kernel,
+                    execution_timeout=cell_timeout,
+                    progress_bar=False,
+                    log_output=False,
+                    cwd=str(source.parent),
+                )
+            finally:
+                os.dup2(saved, 2)
     except Exception as error:  # report every kind of failure the same way
+        seconds = time.perf_counter() - start
+        if type(error).__name__ == "CellTimeoutError":
+            where = _timed_out_cell(source, str(error))
+            cell = f"cell {where[0]} ('{where[1][:60]}')" if where else "a cell"
+            return Outcome(source.name, False, seconds, str(output),
+                           f"{source.name} timed out in {cell}: it ran longer than "
+                           f"--cell-timeout = {cell_timeout:g} s")
         where = _failed_cell(output)
         cell = f"cell {where[0]} ('{where[1][:60]}')" if where else "an unknown cell"
         detail = getattr(error, "ename", type(error).__name__)
@@ -83,8 +108,31 @@ def run_notebook(source, output, parameters=None, cell_timeout=600, kernel="pyth
         if isinstance(evalue, list):
             evalue = evalue[0] if evalue else ""
         message = f"{source.name} failed in {cell}: {detail}: {evalue}"
-        return Outcome(source.name, False, time.perf_counter() - start, str(output), message)
+        return Outcome(source.name, False, seconds, str(output), message)
+    finally:
+        os.close(saved)
     return Outcome(source.name, True, time.perf_counter() - start, str(output))
+
+
+def _timed_out_cell(source, message):
+    """(index, first line) of the cell whose preview nbclient's CellTimeoutError message shows."""
+    import ast
+
+    import nbformat
+
+    lines = message.split("-------------------")
+    if len(lines) < 2:
+        return None
+    try:
+        preview = ast.literal_eval(lines[1].strip().splitlines()[0])
+        first = preview[0].strip()
+    except (ValueError, SyntaxError, IndexError, TypeError):
+        return None
+    nb = nbformat.read(source, as_version=4)
+    for index, cell in enumerate(nb.cells):
+        if cell.source.strip().startswith(first):
+            return index, first
+    return None
 
 
 def resolve(names):

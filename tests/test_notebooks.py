@@ -187,3 +187,21 @@ def test_committed_figures_exist_for_the_readme():
     assert images, "README shows at least one figure"
     for image in images:
         assert (ROOT / image).is_file(), image
+
+
+def test_a_timeout_names_the_cell_and_keeps_the_kernel_quiet(tmp_path, capfd):
+    name = "2.3-cnoidal-waves-melnikov.ipynb"
+    outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name, {"figure_dir": str(tmp_path)},
+                                     cell_timeout=1)
+    assert not outcome.ok
+    assert re.search(r"timed out in cell \d+ \('.+'\): it ran longer than --cell-timeout = 1 s",
+                     outcome.message), outcome.message
+    captured = capfd.readouterr()
+    assert "Traceback" not in captured.err and "ZMQError" not in captured.err
+    assert "without encryption" not in captured.err
+
+
+def test_unknown_parameters_are_refused_before_running(tmp_path):
+    name = "2.2-taylor-swimming-diagrams.ipynb"
+    outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name, {"reccompute": True})
+    assert not outcome.ok and "unknown parameter(s) 'reccompute'" in outcome.message
