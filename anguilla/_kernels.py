@@ -226,6 +226,17 @@ def kappa_at(kappa, t, s_joints, grid0, grid1, period_length, wave_speed, scale,
 
 
 @njit(cache=True)
+def hermite_weights(u, h):
+    """Weights of the cubic Hermite interpolant at u in [0, 1] of an interval of length h.
+
+    f(u) = c0 f_0 + c1 f'_0 + c2 f_1 + c3 f'_1 with the slopes f' per unit of the abscissa.
+    """
+    u2 = u * u
+    u3 = u2 * u
+    return (2 * u3 - 3 * u2 + 1, (u3 - 2 * u2 + u) * h, -2 * u3 + 3 * u2, (u3 - u2) * h)
+
+
+@njit(cache=True)
 def kappa_from_table(kappa, t, table, rate, table_t0, table_dt):
     """kappa at time t by cubic Hermite interpolation in time of a table of kappa and its rate.
 
@@ -238,13 +249,7 @@ def kappa_from_table(kappa, t, table, rate, table_t0, table_dt):
         i0 = 0
     if i0 > rows - 2:
         i0 = rows - 2
-    u = x - i0
-    u2 = u * u
-    u3 = u2 * u
-    c0 = 2 * u3 - 3 * u2 + 1
-    c1 = (u3 - 2 * u2 + u) * table_dt
-    c2 = -2 * u3 + 3 * u2
-    c3 = (u3 - u2) * table_dt
+    c0, c1, c2, c3 = hermite_weights(x - i0, table_dt)
     for j in range(kappa.shape[0]):
         kappa[j] = (c0 * table[i0, j] + c1 * rate[i0, j] + c2 * table[i0 + 1, j]
                     + c3 * rate[i0 + 1, j])
@@ -434,12 +439,7 @@ def run(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, t_stop, step,
                     v_out[row, i] = nv[i]
             else:
                 u = (ts - t_old) / k
-                u2 = u * u
-                u3 = u2 * u
-                c0 = 2 * u3 - 3 * u2 + 1
-                c1 = (u3 - 2 * u2 + u) * k
-                c2 = -2 * u3 + 3 * u2
-                c3 = (u3 - u2) * k
+                c0, c1, c2, c3 = hermite_weights(u, k)
                 if n_hist[0] >= 2:
                     tm = hist_t[1]
                     b0 = (ts - t_old) * (ts - t_new) / ((tm - t_old) * (tm - t_new))

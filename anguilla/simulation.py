@@ -494,6 +494,62 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         If the run fails; ``error.result`` holds the samples computed until then.
     """
     arguments = dict(locals())  # every argument, for result.parameters (provenance)
+    setup = _set_up(**arguments)
+    return _ROUTES[setup.route](setup)
+
+
+@dataclass(frozen=True)
+class _SetUp:
+    """A validated run: everything ``simulate`` checked once, for the route that runs it.
+
+    ``route`` picks the runner from :data:`_ROUTES` ("sbdf2", "python", "scipy", "periodic",
+    "prescribed"); ``scheme`` the SBDF2 variant ("extrapolated", "fixed", "adaptive").
+    """
+
+    route: str
+    scheme: str
+    body: bodymod.Body
+    curvature: object
+    law: object
+    wave_speed: float
+    frequency: float
+    wavelengths: float
+    t_end: float
+    output_interval: float
+    dt: float
+    tol: float
+    max_step: float
+    coarse_step: float
+    until_converged: bool
+    mas_tolerance: float
+    method: str
+    rtol: float
+    atol: float
+    soft: np.ndarray
+    q0: np.ndarray
+    v0: np.ndarray
+    params: dict
+    profile: object = None  #: the prescribed shape (route "prescribed")
+    com_velocity: tuple = (0.0, 0.0)  #: its starting velocity, m/s
+
+    @property
+    def period(self):
+        return 1.0 / self.frequency
+
+    def result(self, t, q, v, complete=True, wave_speed=None):
+        return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:],
+                                self.body, self.curvature, self.law, self.period,
+                                self.wave_speed if wave_speed is None else wave_speed,
+                                self.params, complete)
+
+
+def _set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulus,
+            damping_coefficient, damping, taper, circular, activation, mean_curvature, wavelengths,
+            frequency, reference_modulus, softening, fluid, fluid_density, viscosity,
+            normal_coefficient, t_end, dt, output_interval, until_converged, mas_tolerance, method,
+            rtol, atol, max_step, coarse_step, initial_state, prescribed_shape, ends, muscle_arm):
+    """Check every argument of :func:`simulate` once, before any work; return a :class:`_SetUp`."""
+    arguments = dict(locals())
     body = bodymod.make_body(length=length, n_links=n_links, radius=radius, height=height,
                              taper=taper, circular=circular, density=density,
                              youngs_modulus=youngs_modulus,
@@ -590,74 +646,110 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
                          f"(allowed up to {MAX_SAMPLE_BYTES / 2**30:.0f} GiB): use fewer links, a "
                          "shorter run or a longer output_interval")
     q0, v0 = _initial_state(body, curvature, None if prescribed_shape else initial_state)
-    period = 1.0 / frequency
     params = {name: _provenance(value) for name, value in arguments.items()}
     params.update(frequency=frequency, dt=dt, rtol=rtol, atol=atol, scheme=scheme,
                   max_step=max_step if scheme == "adaptive" else None)
-
-    def make_result(t, q, v, complete=True):
-        return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
-                                curvature, law, period, wave_speed, params, complete)
 
     if prescribed_shape is not None:
         from anguilla import prescribed
 
         profile = prescribed.Profile(prescribed_shape, amplitude, length)
-        params["prescribed_shape"] = prescribed_shape
-        v0 = (0.0, 0.0)
+        com_velocity = (0.0, 0.0)
         if initial_state is not None:
-            v0 = validation.real_array("initial_state['com_velocity']",
-                                       initial_state.get("com_velocity", (0.0, 0.0)))
-            if v0.shape != (2,):
+            com_velocity = validation.real_array("initial_state['com_velocity']",
+                                                 initial_state.get("com_velocity", (0.0, 0.0)))
+            if com_velocity.shape != (2,):
                 raise ValueError("initial_state['com_velocity'] must be a pair (vx, vy) in m/s")
+            com_velocity = tuple(com_velocity)
         dt = PRESCRIBED_DT if dt is None else dt
-        params["dt"] = dt
-        sample_every = max(1, int(round(output_interval / dt)))
-        if abs(sample_every * dt - output_interval) > 1e-9 * output_interval:
+        params.update(prescribed_shape=prescribed_shape, dt=dt)
+        if abs(max(1, round(output_interval / dt)) * dt - output_interval) > 1e-9 * output_interval:
             raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r}")
-        t, q, v = prescribed.simulate_prescribed(body, profile, frequency * length, law, t_end, dt,
-                                                 sample_every, v0)
-        return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:], body,
-                                curvature, law, period, frequency * length, params, True)
-    if softening and (method != "sbdf2" or ends != "free" or (law is not None and not hasattr(law, "taylor"))):
-        raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
-                         "Taylor's drag or no fluid")
-    if ends == "periodic":
-        if taper != 0.0 or not body.uniform:
-            raise ValueError(f"ends = 'periodic' needs a uniform rod; taper = {taper!r} must be 0")
-        return _run_scipy(body, curvature, law, q0, v0, t_end, output_interval,
-                          "DOP853" if method == "sbdf2" else method, rtol, atol, make_result,
-                          periodic=True)
-    if method != "sbdf2":
-        return _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol,
-                          make_result)
+        route = "prescribed"
+    else:
+        profile, com_velocity = None, (0.0, 0.0)
+        if softening and (method != "sbdf2" or ends != "free" or
+                          (law is not None and not hasattr(law, "taylor"))):
+            raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
+                             "Taylor's drag or no fluid")
+        if ends == "periodic":
+            if taper != 0.0 or not body.uniform:
+                raise ValueError(f"ends = 'periodic' needs a uniform rod; taper = {taper!r} must be 0")
+            route = "periodic"
+        elif method != "sbdf2":
+            route = "scipy"
+        elif law is not None and not hasattr(law, "taylor"):
+            if dt is None:
+                raise ValueError("a user force law (fluid = callable) runs with a fixed step: give "
+                                 "dt (s), or a scipy method (method = 'Radau', ...)")
+            route = "python"
+        else:
+            route = "sbdf2"
     # the kernel multiplies this softening fraction per unit |kappa| by |kappa| at every step
     soft = (muscle.softening_fraction(1.0, body.b_joints, body.h, muscle_arm) if softening
             else np.zeros(body.n_links - 1))
-    if law is not None and not hasattr(law, "taylor"):
-        if dt is None:
-            raise ValueError("a user force law (fluid = callable) runs with a fixed step: give dt "
-                             "(s), or a scipy method (method = 'Radau', ...)")
-        return _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval,
-                                 make_result)
-    weights = _error_weights(body, q0, frequency, wavelengths)
+    return _SetUp(route=route, scheme=scheme, body=body, curvature=curvature, law=law,
+                  wave_speed=wave_speed, frequency=frequency, wavelengths=float(wavelengths),
+                  t_end=t_end, output_interval=output_interval, dt=dt, tol=tol, max_step=max_step,
+                  coarse_step=coarse_step, until_converged=until_converged,
+                  mas_tolerance=mas_tolerance, method=method, rtol=rtol, atol=atol, soft=soft,
+                  q0=q0, v0=v0, params=params, profile=profile, com_velocity=com_velocity)
+
+
+def _run_prescribed(su):
+    """Sect. 4.1: RK4 on the mass centre of the prescribed travelling shape."""
+    from anguilla import prescribed
+
+    sample_every = max(1, int(round(su.output_interval / su.dt)))
+    u = su.frequency * su.body.length
+    t, q, v = prescribed.simulate_prescribed(su.body, su.profile, u, su.law, su.t_end, su.dt,
+                                             sample_every, su.com_velocity)
+    return su.result(t, q, v, True, wave_speed=u)
+
+
+def _run_periodic(su):
+    """App. B.2: periodic ends, with a scipy method (DOP853 unless another was named)."""
+    return _run_scipy(su.body, su.curvature, su.law, su.q0, su.v0, su.t_end, su.output_interval,
+                      "DOP853" if su.method == "sbdf2" else su.method, su.rtol, su.atol, su.result,
+                      periodic=True)
+
+
+def _run_scipy_method(su):
+    """The reference path: a scipy ``solve_ivp`` method on the banded accelerations."""
+    return _run_scipy(su.body, su.curvature, su.law, su.q0, su.v0, su.t_end, su.output_interval,
+                      su.method, su.rtol, su.atol, su.result)
+
+
+def _run_user_law(su):
+    """Fixed-step SBDF2 in Python for a user force law (the compiled loop cannot call it)."""
+    return _run_python_fixed(su.body, su.curvature, su.law, su.q0, su.v0, su.t_end, su.dt,
+                             su.output_interval, su.result)
+
+
+def _run_sbdf2(su):
+    """The compiled SBDF2 loop: the extrapolated default, a fixed step or the adaptive step."""
+    body, curvature, law, scheme = su.body, su.curvature, su.law, su.scheme
+    t_end, output_interval, period, wave_speed = su.t_end, su.output_interval, su.period, su.wave_speed
+    q0, v0, make_result = su.q0, su.v0, su.result
+    weights = _error_weights(body, q0, su.frequency, su.wavelengths)
     sample_times = np.arange(0.0, t_end + 0.5 * output_interval, output_interval)
     sample_times = sample_times[sample_times <= t_end * (1 + 1e-12)]
     if scheme == "extrapolated":
         # the coarse step: about period / 500, and a divisor of the output interval so that
-        # both runs are sampled at step ends (no interpolation error in the extrapolation)
-        target = EXTRAPOLATION_STEP / frequency if coarse_step is None else coarse_step
+        # the runs are sampled at step ends (no interpolation error in the extrapolation) ...
+        target = EXTRAPOLATION_STEP / su.frequency if su.coarse_step is None else su.coarse_step
         # ... and small enough that the finest run resolves the rod's first bending oscillation
         target = min(target, 2.0 * BENDING_RESOLUTION / first_bending_frequency(body))
         coarse = output_interval / np.ceil(output_interval / target * (1 - 1e-12))
         steps = (2.0 * coarse, coarse, coarse / 2.0)
     else:
-        steps = (dt if scheme == "fixed" else INITIAL_STEP,)
+        steps = (su.dt if scheme == "fixed" else INITIAL_STEP,)
 
     def new_run(step):
-        return _Run(_Stepper(body, curvature, law, soft, weights, adaptive=scheme == "adaptive",
-                             step=step, tol=tol, max_step=max_step, q0=q0, v0=v0), q0, v0)
+        return _Run(_Stepper(body, curvature, law, su.soft, weights, adaptive=scheme == "adaptive",
+                             step=step, tol=su.tol, max_step=su.max_step, q0=q0, v0=v0), q0, v0)
 
+    until_converged, mas_tolerance, dt = su.until_converged, su.mas_tolerance, su.dt
     runs = [new_run(k) for k in steps]
     chunk = t_end if not until_converged else period
     checks = []
@@ -721,8 +813,13 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
                       f"relative; differences falling by {ratio:.2f} per halving, 4 expected): the "
                       "extrapolated result may be off by more than 1e-3. This is outside the "
                       "parameter range where the default's accuracy was measured.",
-                      AccuracyWarning, stacklevel=2)
+                      AccuracyWarning, stacklevel=3)  # at the caller of simulate
     return res
+
+
+#: simulate's runners, by the route its set-up chose
+_ROUTES = {"sbdf2": _run_sbdf2, "python": _run_user_law, "scipy": _run_scipy_method,
+           "periodic": _run_periodic, "prescribed": _run_prescribed}
 
 
 class _Run:
@@ -850,7 +947,7 @@ def _check_fixed_step(res, dt):
         warnings.warn(
             f"dt = {dt!r} s: the mean local error estimate is {mean:.3g} times the tolerance "
             f"rtol = {DEFAULT_RTOL:g}, so the MAS may be off by more than 1e-3 (relative); leave "
-            "dt unset for the default (extrapolated) scheme", AccuracyWarning, stacklevel=3)
+            "dt unset for the default (extrapolated) scheme", AccuracyWarning, stacklevel=4)
 
 
 class _Stepper:
