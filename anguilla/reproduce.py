@@ -111,7 +111,29 @@ def run_notebook(source, output, parameters=None, cell_timeout=600, kernel="pyth
         return Outcome(source.name, False, seconds, str(output), message)
     finally:
         os.close(saved)
+    untrusted = _untrusted_caches(output)
+    if untrusted:
+        # the notebook ran (on recomputed numbers), but a committed file is damaged: say so
+        return Outcome(source.name, False, time.perf_counter() - start, str(output),
+                       f"{source.name} ran, but " + "; ".join(untrusted))
     return Outcome(source.name, True, time.perf_counter() - start, str(output))
+
+
+def _untrusted_caches(output):
+    """The cache reports of an executed notebook that say a file was corrupted or edited."""
+    import nbformat
+
+    try:
+        nb = nbformat.read(output, as_version=4)
+    except Exception:
+        return []
+    found = []
+    for cell in nb.cells:
+        for o in cell.get("outputs", []):
+            for line in str(o.get("text", "")).splitlines():
+                if line.startswith("cache: ") and ("corrupted" in line or "was edited" in line):
+                    found.append(line[len("cache: "):])
+    return found
 
 
 def _timed_out_cell(source, message):

@@ -205,3 +205,19 @@ def test_unknown_parameters_are_refused_before_running(tmp_path):
     name = "2.2-taylor-swimming-diagrams.ipynb"
     outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name, {"reccompute": True})
     assert not outcome.ok and "unknown parameter(s) 'reccompute'" in outcome.message
+
+
+def test_reproduce_reports_a_damaged_cache_file_on_the_terminal(tmp_path):
+    import shutil
+
+    data = tmp_path / "data"
+    data.mkdir()
+    shutil.copy(ROOT / "data" / "fig15-discretisation.json", data)
+    text = (data / "fig15-discretisation.json").read_text()
+    (data / "fig15-discretisation.json").write_text(text[: len(text) // 2])  # truncated
+    name = "4.3.4-discretisation-and-softening.ipynb"
+    outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name,
+                                     {"links": [10, 20], "t_end": 3.0, "max_workers": 1,
+                                      "data_dir": str(data), "figure_dir": str(tmp_path)})
+    assert not outcome.ok
+    assert "ran, but cache file fig15-discretisation.json is corrupted" in outcome.message
