@@ -9,6 +9,8 @@ Modules, one per concept of the paper:
 - :mod:`anguilla.body`, :mod:`anguilla.activation`, :mod:`anguilla.rod`, :mod:`anguilla.simulation`
   -- the rod simulator (Sects. 3-4, App. B): ``anguilla.simulate(...)``
 - :mod:`anguilla.muscle` -- links, muscles and calcium-driven curvature (Sects. 3.1-3.2)
+- :mod:`anguilla.intrinsic`, :mod:`anguilla.families` -- intrinsic shapes and the curvature
+  families of Fig. 7; :mod:`anguilla.linearised` -- the linearised rod (Sect. 3.4)
 - :mod:`anguilla.sweep`, :mod:`anguilla.cache`, :mod:`anguilla.experiments` -- parameter sweeps,
   the data/ cache and the experiments of Sect. 4
 - :mod:`anguilla.units` -- SI <-> the paper's units (cm, s, MPa, g/cm^3)
@@ -16,6 +18,19 @@ Modules, one per concept of the paper:
 - :mod:`anguilla.validation` -- checks of user input with clear errors
 - :mod:`anguilla.catalogue` -- the notebooks of the collection
 - :mod:`anguilla.paper` -- numbers typed in from the paper (data/paper/), with provenance
+
+Layers (each module imports only from its own layer or below, without cycles; the command line
+is the one place that imports lazily, so that ``python3 -m anguilla`` can set up its environment
+before numpy is needed; ``tests/test_layers.py`` checks all of this, imports inside functions
+included):
+
+0. foundations -- ``validation``, ``units``, ``style``, ``paper``, ``catalogue``, ``_bootstrap``
+1. paper theory -- ``taylor``, ``elliptic``, ``cnoidal``, ``intrinsic``
+2. body and activation -- ``body``, ``activation``, ``muscle``
+3. rod mechanics and kernels -- ``rod``, ``_kernels``, ``prescribed``
+4. the simulator -- ``simulation``, ``families``, ``linearised``
+5. experiments, sweeps, cache, bench -- ``experiments``, ``sweep``, ``cache``, ``bench``
+6. command line -- ``reproduce``, ``cli``, ``__main__``
 
 Submodules are imported on first use, so that ``python3 -m anguilla`` can check the Python
 version and set up its environment before numpy is needed. (Keep this file free of syntax
@@ -27,7 +42,8 @@ __version__ = "0.2.0"
 
 _SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
                "paper", "body", "activation", "rod", "simulation", "muscle", "prescribed",
-               "sweep", "cache", "experiments", "intrinsic", "linearised", "bench", "reproduce")
+               "sweep", "cache", "experiments", "intrinsic", "linearised", "bench", "reproduce",
+               "families")
 _EXPORTS = {"simulate": "simulation", "SimulationResult": "simulation",
             "SimulationError": "simulation", "AccuracyWarning": "simulation"}
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import special
 
-from anguilla import taylor, validation
+from anguilla import intrinsic, taylor, validation
 
 
 def _sine_theta_of_arclength(zeta, beta, lam):
@@ -235,7 +235,5 @@ def intrinsic_amplitude(curvature, length, t=0.0, points=4001):
     curvature is not periodic along the body. For a periodic curvature the chord alignment of
     Figs. 6-7 is exact instead (it differs by ~3e-4 relative for the B = 2.5 cm sine).
     """
-    from anguilla import intrinsic
-
     return intrinsic.shape_from_curvature(lambda s: np.asarray(curvature(s, t), float), length,
                                           points=points, align="mean").amplitude

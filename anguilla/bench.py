@@ -25,7 +25,7 @@ import time
 import numpy as np
 from scipy import integrate
 
-from anguilla import activation, body as bodymod, rod, simulation
+from anguilla import _kernels, activation, body as bodymod, rod, simulation
 
 
 def _best(fn, repeats):
@@ -167,8 +167,6 @@ def scipy_run(method, rtol, amplitude=0.025, t_end=10.0, n_links=40):
     Appendix B it is dense, because the constraint forces couple every link to the head's
     translation, so a banded Jacobian does not exist for this state vector.
     """
-    from anguilla import _kernels
-
     body = bodymod.make_body(n_links=n_links)
     curv = activation.sine_activation(amplitude, body)
     ev = curv.prepare(body.s_joints)

@@ -1,4 +1,4 @@
-"""Intrinsic shapes from a preferred curvature, and the curvature families of Fig. 7 (Sect. 3.2).
+"""Intrinsic shapes from a preferred curvature (Sect. 3.2, Figs. 6-7): a leaf of the package.
 
 A rod that exactly follows its preferred curvature kappa(s, t) = kappa0(s - u t) has, in the
 travelling-wave variable xi = s - u t, the tangent angle phi0(xi) = phi_c + int_0^xi kappa0 and
@@ -7,15 +7,9 @@ The constant phi_c fixes the direction of the body: we choose it so that the cho
 of the shape lies along +x, i.e. int sin(phi0) = 0 over the period, which makes y0(x) periodic in
 x with wavelength lambda = int cos(phi0) (the x-extent of one period; eq. 14 for a sine).
 
-Four curvature families (Fig. 7), each scaled so that its intrinsic shape has a chosen lateral
-half-amplitude B, one period per body length l:
-
-- ``"sine-shape"``: the curvature of the sine y0 = B sin(2 pi x / lambda) itself (the "preferred
-  sinusoid" of Sect. 4, :class:`anguilla.activation.SineCurvature`);
-- ``"calcium"``: the Hill-type activation of motoneuron bursts through the calcium cascade
-  (44)-(48), :class:`anguilla.muscle.MuscleActivation` (spike rate, duty cycle as parameters);
-- ``"sine-of-curvature"``: kappa = -K sin(2 pi xi / l);
-- ``"square-wave"``: kappa = -K sign(sin(2 pi xi / l)).
+The four curvature families of Fig. 7 are in :mod:`anguilla.families`, above the activations
+that produce them; this module depends on nothing but :mod:`anguilla.validation`, so that
+activations and muscles can use it (anguilla/__init__.py lists the layers).
 
 SI units: lengths in m, curvature in 1/m, angles in rad.
 """
@@ -27,7 +21,6 @@ import numpy as np
 
 from anguilla import validation
 
-FAMILIES = ("sine-shape", "calcium", "sine-of-curvature", "square-wave")
 
 
 @dataclass(frozen=True)
@@ -105,37 +98,14 @@ def shape_from_curvature(curvature, length, *, points=4001, align="chord"):
     return IntrinsicShape(xi, kappa, phi, x, y)
 
 
-def family_curvature(family, amplitude, length=0.2, **muscle_options):
-    """The preferred curvature kappa0(xi) (1/m) of one of the families of Fig. 7, as a callable.
+def __getattr__(name):
+    """Deprecated: ``FAMILIES`` and ``family_curvature`` moved to :mod:`anguilla.families`."""
+    if name in ("FAMILIES", "family_curvature"):
+        import importlib
+        import warnings
 
-    Parameters
-    ----------
-    family : {"sine-shape", "calcium", "sine-of-curvature", "square-wave"}
-        See the module docstring.
-    amplitude : float
-        B, m: the lateral half-amplitude of the intrinsic shape, 0 < B < (the family's largest).
-    length : float
-        l, m: one period of curvature per body length.
-    **muscle_options
-        For ``"calcium"`` only: ``spike_rate``, ``duty_cycle``, ``burst_frequency`` of
-        :class:`anguilla.muscle.MuscleActivation`.
-    """
-    validation.choice("family", family, FAMILIES)
-    length = validation.real("length", length, 0.0, low_open=True)
-    if muscle_options and family != "calcium":
-        raise ValueError(f"options {sorted(muscle_options)} apply to family = 'calcium' only")
-    if family == "sine-shape":
-        from anguilla import activation
-
-        return activation.SineCurvature(amplitude, length).intrinsic
-    if family == "calcium":
-        from anguilla import muscle
-
-        act = muscle.MuscleActivation(length, amplitude=amplitude, **muscle_options)
-        return lambda xi: act(np.asarray(xi, float), 0.0)
-    from anguilla import prescribed
-
-    profile = prescribed.Profile(family, amplitude, length)
-    # mirrored (y0 -> -y0: the same shape) so that every family has the sine's phase, kappa < 0
-    # on the first half period, and Fig. 7's rows can be laid over each other
-    return lambda xi: -profile(np.asarray(xi, float))[1]
+        warnings.warn(f"anguilla.intrinsic.{name} moved to anguilla.families.{name}",
+                      DeprecationWarning, stacklevel=2)
+        # the one import upward in the package, kept only for this deprecated name
+        return getattr(importlib.import_module("anguilla.families"), name)
+    raise AttributeError(f"module 'anguilla.intrinsic' has no attribute {name!r}")

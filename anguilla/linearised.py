@@ -52,6 +52,7 @@ import numpy as np
 
 from anguilla import body as bodymod
 from anguilla import rod, validation
+from anguilla.simulation import simulate
 
 
 def dispersion(wavenumber, *, bending_stiffness, mass_per_length, inertia_per_length=0.0,
@@ -224,8 +225,6 @@ def measure_mode(mode=1, *, n_links=40, amplitude=1e-3, periods=5.0, damping=0.0
     rtol, atol : float
         Tolerances of the DOP853 integration.
     """
-    from anguilla.simulation import simulate
-
     eps = validation.real("amplitude", amplitude, 0.0, 0.1, low_open=True)
     periods = validation.real("periods", periods, 2.0, 1000.0)
     mode = validation.integer("mode", mode, 1, 1000)

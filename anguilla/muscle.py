@@ -30,8 +30,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import optimize
 
-from anguilla import validation
+from anguilla import intrinsic, validation
 
 #: (c1, c2, c3, c4, c5, c6) of (44)-(45) and a0 of (46), Sect. 3.2, in the paper's code units:
 #: time in *milliseconds* (see MS_PER_S). Read in seconds, the slow roots (-0.034, -0.075) would
@@ -302,10 +303,6 @@ class MuscleActivation:
 
     def _gain_for_amplitude(self, B):
         """The gain whose intrinsic shape at t = 0 has lateral half-amplitude B (m)."""
-        from scipy import optimize
-
-        from anguilla import intrinsic
-
         lw = self.length / self.wavelengths
         xi = np.linspace(0.0, lw, 8001)
         base = self._raw(xi, np.zeros_like(xi))[0] / self._b(xi)  # kappa / gain over one period

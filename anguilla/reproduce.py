@@ -13,7 +13,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from anguilla import catalogue
+from anguilla import cache, catalogue
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = ROOT / "notebooks"
@@ -237,8 +237,6 @@ def compare_sweeps(names=None, rebuilt_dir=None, committed_dir=None, tolerance=R
     Returns one :class:`Comparison` per file.
     """
     import math
-
-    from anguilla import cache
 
     rebuilt_dir = Path(rebuilt_dir or cache.BUILD_DATA_DIR)
     committed_dir = Path(committed_dir or cache.DATA_DIR)

@@ -36,9 +36,10 @@ from functools import cached_property
 import numpy as np
 from scipy import integrate
 
+from anguilla import _kernels
 from anguilla import activation as act
 from anguilla import body as bodymod
-from anguilla import muscle, rod, taylor, validation
+from anguilla import muscle, prescribed, rod, taylor, validation
 
 __all__ = ["simulate", "SimulationResult", "SimulationError", "AccuracyWarning", "taylor_drag_law"]
 
@@ -651,8 +652,6 @@ def _set_up(*, amplitude, length, radius, height, n_links, density, youngs_modul
                   max_step=max_step if scheme == "adaptive" else None)
 
     if prescribed_shape is not None:
-        from anguilla import prescribed
-
         profile = prescribed.Profile(prescribed_shape, amplitude, length)
         com_velocity = (0.0, 0.0)
         if initial_state is not None:
@@ -698,8 +697,6 @@ def _set_up(*, amplitude, length, radius, height, n_links, density, youngs_modul
 
 def _run_prescribed(su):
     """Sect. 4.1: RK4 on the mass centre of the prescribed travelling shape."""
-    from anguilla import prescribed
-
     sample_every = max(1, int(round(su.output_interval / su.dt)))
     u = su.frequency * su.body.length
     t, q, v = prescribed.simulate_prescribed(su.body, su.profile, u, su.law, su.t_end, su.dt,
@@ -958,8 +955,6 @@ class _Stepper:
     """
 
     def __init__(self, body, curvature, law, soft, weights, *, adaptive, step, tol, max_step, q0, v0):
-        from anguilla import _kernels
-
         self.k = _kernels
         self.body, self.curvature, self.law = body, curvature, law
         self.soft = np.asarray(soft, float)
@@ -1027,8 +1022,7 @@ class _Stepper:
 
 def _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval, make_result):
     """Fixed-step SBDF2 in Python, for user force laws (which the compiled loop cannot call)."""
-    from anguilla import _kernels as kern
-
+    kern = _kernels
     sample_every = int(round(output_interval / dt))
     if abs(sample_every * dt - output_interval) > 1e-9 * output_interval:
         raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r} "

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from anguilla import activation, intrinsic, muscle
+from anguilla import activation, families, intrinsic, muscle
 
 
 def _finite_difference_curvature(shape):
@@ -12,9 +12,9 @@ def _finite_difference_curvature(shape):
     return (xs * yss - ys * xss) / (xs**2 + ys**2) ** 1.5
 
 
-@pytest.mark.parametrize("family", intrinsic.FAMILIES)
+@pytest.mark.parametrize("family", families.FAMILIES)
 def test_each_family_has_the_requested_amplitude_curvature_and_arc_length(family):
-    kappa = intrinsic.family_curvature(family, 0.025, 0.2)
+    kappa = families.family_curvature(family, 0.025, 0.2)
     # fine grid: the calcium curvature has features of u / c4 ~ 20 um (the cascade's fast root)
     shape = intrinsic.shape_from_curvature(kappa, 0.2, points=40001)
     assert shape.amplitude == pytest.approx(0.025, rel=1e-6)
@@ -66,12 +66,12 @@ def test_more_spikes_raise_amplitude_and_shorten_the_wavelength():
 
 def test_bad_input_is_named():
     with pytest.raises(ValueError, match="family = 'zigzag'"):
-        intrinsic.family_curvature("zigzag", 0.02)
+        families.family_curvature("zigzag", 0.02)
     with pytest.raises(ValueError, match=r"shape \(3,\)"):
         intrinsic.shape_from_curvature([1.0, 2.0, 3.0], 0.2, points=11)
     with pytest.raises(ValueError, match="length = -1"):
         intrinsic.shape_from_curvature(np.zeros, -1.0)
     with pytest.raises(ValueError, match="apply to family = 'calcium' only"):
-        intrinsic.family_curvature("square-wave", 0.02, spike_rate=3.0)
+        families.family_curvature("square-wave", 0.02, spike_rate=3.0)
     with pytest.raises(ValueError, match="amplitude = 0.2"):
         muscle.MuscleActivation(amplitude=0.2)
