@@ -26,7 +26,7 @@ included):
 
 0. foundations -- ``validation``, ``units``, ``style``, ``paper``, ``catalogue``, ``_bootstrap``
 1. paper theory -- ``taylor``, ``elliptic``, ``cnoidal``, ``intrinsic``
-2. body and activation -- ``body``, ``activation``, ``muscle``
+2. body, activation and fluid -- ``body``, ``activation``, ``muscle``, ``fluid``
 3. rod mechanics and kernels -- ``rod``, ``_kernels``, ``prescribed``
 4. the simulator -- ``simulation``, ``families``, ``linearised``
 5. experiments, sweeps, cache, bench -- ``experiments``, ``sweep``, ``cache``, ``bench``
@@ -43,7 +43,7 @@ __version__ = "0.2.0"
 _SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
                "paper", "body", "activation", "rod", "simulation", "muscle", "prescribed",
                "sweep", "cache", "experiments", "intrinsic", "linearised", "bench", "reproduce",
-               "families")
+               "families", "fluid")
 _EXPORTS = {"simulate": "simulation", "SimulationResult": "simulation",
             "SimulationError": "simulation", "AccuracyWarning": "simulation"}
 

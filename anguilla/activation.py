@@ -17,10 +17,62 @@ can be used instead, e.g. the muscle-driven curvature of Sect. 3.2; wrap it in
 """
 from __future__ import annotations
 
+from typing import Callable, Protocol, Tuple, runtime_checkable
+
 import numpy as np
 from scipy import special
 
 from anguilla import intrinsic, taylor, validation
+
+
+@runtime_checkable
+class Curvature(Protocol):
+    """What an activation must implement to drive :func:`anguilla.simulate`.
+
+    An activation is the preferred curvature kappa(s, t) (1/m) of the rod at arc lengths s (m)
+    and times t (s). The simulator asks for it at fixed arc lengths (the joints) and many times,
+    so the interface separates the two:
+
+    ``prepare(s)``
+        Called once with the array of arc lengths; returns ``evaluate``.
+    ``evaluate(t)``
+        Returns ``(kappa, kappa_t)``: the curvature and its rate d kappa/dt (1/(m s)) at the
+        prepared arc lengths, arrays of the shape of s. The rate enters the energy balance
+        (anguilla.rod) and the time table that the compiled loop interpolates (cubic Hermite in
+        time), so it should be exact where it can be.
+    ``__call__(s, t)``
+        kappa(s, t) directly (plots, intrinsic shapes).
+
+    Optional attributes, used when present: ``frequency`` (Hz; sets the activation period T of
+    the MAS and the time step) and ``wave_speed`` (m/s; the u of V/u). Without them
+    :func:`anguilla.simulate` uses its ``frequency`` argument and u = f l / wavelengths.
+
+    :class:`SineCurvature` (the paper's activation, which the compiled loop also recognises by type
+    and interpolates from its own grid), :class:`CallableCurvature` (any ``kappa(s, t)``, rate by
+    central differences) and :class:`anguilla.muscle.MuscleActivation` (Sect. 3.2) implement it.
+    A plain callable given to ``simulate(activation=...)`` is wrapped in CallableCurvature.
+
+    Example: a standing wave of curvature, 2 Hz::
+
+        class Standing:
+            frequency = 2.0
+
+            def __call__(self, s, t):
+                return 30.0 * np.sin(np.pi * s / 0.2) * np.sin(4 * np.pi * t)
+
+            def prepare(self, s):
+                s = np.asarray(s, float)
+                shape = 30.0 * np.sin(np.pi * s / 0.2)
+                return lambda t: (shape * np.sin(4 * np.pi * t), shape * 4 * np.pi * np.cos(4 * np.pi * t))
+
+        anguilla.simulate(activation=Standing(), t_end=2.0)
+    """
+
+    def prepare(self, s) -> Callable[[float], Tuple[np.ndarray, np.ndarray]]:
+        ...
+
+    def __call__(self, s, t) -> np.ndarray:
+        ...
 
 
 def _sine_theta_of_arclength(zeta, beta, lam):

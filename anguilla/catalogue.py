@@ -49,9 +49,9 @@ NOTEBOOKS = (
     Notebook(
         file="4.2-code-verification.ipynb",
         section="4.2",
-        figures="conservation, energy balance (55)-(56), cnoidal wave (57), convergence, spectrum",
+        figures="conservation, energy balance (55)-(56), cnoidal wave (57), convergence, spectrum; accuracy map",
         title="The numerical scheme and code verification",
-        runtime="1 min",
+        runtime="1 min (cache), 4 min (recompute)",
     ),
     Notebook(
         file="4.3.1-hydrodynamic-forces-and-turning.ipynb",

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import optimize
 
-from anguilla import _kernels, activation, rod, validation
+from anguilla import _kernels, activation, fluid, rod, validation
 
 SHAPES = ("sine", "sine-of-curvature", "square-wave")
 _K_MAX = {}  # (shape, length) -> K of the largest amplitude, computed once
@@ -155,9 +155,8 @@ def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample
     evaluate = profile.prepare(s)
     n_steps = int(round(t_end / dt))
     n_out = n_steps // sample_every + 1
-    taylor_params = getattr(body_force, "taylor", None)
-    if body_force is None or taylor_params is not None:
-        rho_f, mu, cn = taylor_params or (1.0e3, 1.0e-3, 1.0)
+    if body_force is None or isinstance(body_force, fluid.TaylorDrag):
+        rho_f, mu, cn = body_force.constants if body_force is not None else (1.0e3, 1.0e-3, 1.0)
         g0, g1, g2 = profile.grid()
         t_out = np.zeros(n_out)
         X_out = np.zeros((n_out, 2))

@@ -38,8 +38,9 @@ from scipy import integrate
 
 from anguilla import _kernels
 from anguilla import activation as act
+from anguilla import fluid as fluid_models
 from anguilla import body as bodymod
-from anguilla import muscle, prescribed, rod, taylor, validation
+from anguilla import muscle, prescribed, rod, validation
 
 __all__ = ["simulate", "SimulationResult", "SimulationError", "AccuracyWarning", "taylor_drag_law"]
 
@@ -92,21 +93,10 @@ class SimulationError(RuntimeError):
 def taylor_drag_law(body, fluid_density=1.0e3, viscosity=1.0e-3, normal_coefficient=1.0):
     """Taylor's drag (9)-(11) at the link midpoints as a body-force law (x, y, vx, vy, phi, t).
 
-    The interface for user force laws: a callable ``law(x, y, vx, vy, phi, t)`` receiving the
-    midpoints (m), their velocities (m/s) and the link angles, returning (Wx, Wy), the force per
-    unit length on each link (N/m).
+    A :class:`anguilla.fluid.TaylorDrag` (see :mod:`anguilla.fluid` for the interface of force
+    laws): the compiled kernel recognises it by its type.
     """
-    radius = body.a_nodes
-
-    def law(x, y, vx, vy, phi, t):
-        c, s = np.cos(phi), np.sin(phi)
-        f_n, f_t = taylor.drag_components(-s * vx + c * vy, c * vx + s * vy, radius,
-                                          fluid_density=fluid_density, viscosity=viscosity,
-                                          normal_coefficient=normal_coefficient)
-        return f_n * s - f_t * c, -f_n * c - f_t * s
-
-    law.taylor = (fluid_density, viscosity, normal_coefficient)
-    return law
+    return fluid_models.TaylorDrag.for_body(body, fluid_density, viscosity, normal_coefficient)
 
 
 @dataclass
@@ -559,7 +549,7 @@ def _set_up(*, amplitude, length, radius, height, n_links, density, youngs_modul
     muscle_arm = validation.real("muscle_arm", muscle_arm, 0.0, 1.0, low_open=True)
     mean_curvature = validation.real("mean_curvature", mean_curvature)
     if callable(activation):
-        curvature = activation if hasattr(activation, "prepare") else act.CallableCurvature(activation)
+        curvature = activation if isinstance(activation, act.Curvature) else act.CallableCurvature(activation)
         wave_speed = getattr(curvature, "wave_speed", None) or float(frequency) * length / float(wavelengths)
     else:
         curvature = act.sine_activation(amplitude, body, variant=activation, wavelengths=wavelengths,
@@ -569,9 +559,7 @@ def _set_up(*, amplitude, length, radius, height, n_links, density, youngs_modul
     frequency = validation.real("frequency", getattr(curvature, "frequency", None) or frequency,
                                 0.0, low_open=True)
     if fluid is True:
-        law = taylor_drag_law(body, validation.real("fluid_density", fluid_density, 0.0, low_open=True),
-                              validation.real("viscosity", viscosity, 0.0, low_open=True),
-                              validation.real("normal_coefficient", normal_coefficient, 0.0))
+        law = taylor_drag_law(body, fluid_density, viscosity, normal_coefficient)
     elif fluid is False or fluid is None:
         law = None
     elif callable(fluid):
@@ -668,7 +656,7 @@ def _set_up(*, amplitude, length, radius, height, n_links, density, youngs_modul
     else:
         profile, com_velocity = None, (0.0, 0.0)
         if softening and (method != "sbdf2" or ends != "free" or
-                          (law is not None and not hasattr(law, "taylor"))):
+                          (law is not None and not isinstance(law, fluid_models.TaylorDrag))):
             raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
                              "Taylor's drag or no fluid")
         if ends == "periodic":
@@ -677,7 +665,7 @@ def _set_up(*, amplitude, length, radius, height, n_links, density, youngs_modul
             route = "periodic"
         elif method != "sbdf2":
             route = "scipy"
-        elif law is not None and not hasattr(law, "taylor"):
+        elif law is not None and not isinstance(law, fluid_models.TaylorDrag):
             if dt is None:
                 raise ValueError("a user force law (fluid = callable) runs with a fixed step: give "
                                  "dt (s), or a scipy method (method = 'Radau', ...)")
@@ -961,7 +949,8 @@ class _Stepper:
         self.weights = np.asarray(weights, float)
         self.adaptive, self.step, self.tol, self.max_step = adaptive, step, tol, max_step
         self.kappa = curvature.prepare(body.s_joints)
-        self.taylor = getattr(law, "taylor", None) or (1.0e3, 1.0e-3, 1.0)
+        # the compiled drag's constants; unused (the kernel's fluid flag is off) without a fluid
+        self.taylor = law.constants if isinstance(law, fluid_models.TaylorDrag) else (1.0e3, 1.0e-3, 1.0)
         m = body.n_links + 2
         self.hist_t = np.zeros(3)
         self.hist_q = np.zeros((3, m))

@@ -11,7 +11,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "anguilla"
 LAYERS = {
     0: {"validation", "units", "style", "paper", "catalogue", "_bootstrap"},
     1: {"taylor", "elliptic", "cnoidal", "intrinsic"},
-    2: {"body", "activation", "muscle"},
+    2: {"body", "activation", "muscle", "fluid"},
     3: {"rod", "_kernels", "prescribed"},
     4: {"simulation", "families", "linearised"},
     5: {"experiments", "sweep", "cache", "bench"},

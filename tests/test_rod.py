@@ -431,3 +431,30 @@ def test_compiled_right_hand_side_equals_the_numpy_accelerations():
 
 def test_integral_floats_are_accepted_as_integers():
     assert anguilla.simulate(n_links=12.0, t_end=0.6).body.n_links == 12
+
+
+def test_activation_and_fluid_protocols_are_chosen_by_type():
+    from anguilla import fluid
+
+    class Standing:  # the example of activation.Curvature's docstring
+        frequency = 2.0
+
+        def __call__(self, s, t):
+            return 30.0 * np.sin(np.pi * s / 0.2) * np.sin(4 * np.pi * t)
+
+        def prepare(self, s):
+            s = np.asarray(s, float)
+            shape = 30.0 * np.sin(np.pi * s / 0.2)
+            return lambda t: (shape * np.sin(4 * np.pi * t), shape * 4 * np.pi * np.cos(4 * np.pi * t))
+
+    assert isinstance(Standing(), activation.Curvature)
+    assert isinstance(activation.sine_activation(0.02, bodymod.make_body()), activation.Curvature)
+    res = anguilla.simulate(activation=Standing(), t_end=1.0, n_links=10)
+    assert res.complete and np.all(np.isfinite(res.phi))
+    law = simulation.taylor_drag_law(bodymod.make_body(n_links=10), normal_coefficient=1.2)
+    assert isinstance(law, fluid.TaylorDrag) and law.constants == (1e3, 1e-3, 1.2)
+    # the compiled path takes the constants from the model: C_N = 1.2 swims faster than 1.0
+    faster = anguilla.simulate(n_links=10, t_end=3.0, normal_coefficient=1.2).mas
+    assert faster > anguilla.simulate(n_links=10, t_end=3.0).mas
+    with pytest.raises(ValueError, match=r"normal_coefficient = -1\.0 is out of range"):
+        anguilla.simulate(normal_coefficient=-1.0)
