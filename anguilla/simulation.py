@@ -183,10 +183,24 @@ class SimulationResult:
             out[j] = pts
         if frame == "aligned":
             k = min(self.samples_per_period, len(self.t) - 1)
-            theta = float(np.mean(self.phi[-k - 1:] @ self.body.mass) / self.body.total_mass)
+            theta = float(np.mean(self.orientation()[-k - 1:]))
             c, s_ = np.cos(-theta), np.sin(-theta)
             out = out @ np.array([[c, s_], [-s_, c]])
         return out
+
+    def orientation(self):
+        """The body's orientation at every sample, rad: the mass-weighted mean link angle.
+
+        Its oscillation over a period is the swimmer's yaw (the recoil that notebook 4.3.2 finds
+        behind the MAS deficit); ``shapes(frame="aligned")`` turns the shapes by its mean over
+        the last period.
+        """
+        return self.phi @ self.body.mass / self.body.total_mass
+
+    def yaw_amplitude(self):
+        """Half the range of :meth:`orientation` over the last activation period, rad."""
+        k = min(self.samples_per_period, len(self.t) - 1)
+        return 0.5 * float(np.ptp(self.orientation()[-k - 1:]))
 
     # --- swimming speed -------------------------------------------------------------------
     @property

@@ -56,3 +56,17 @@ def test_fig12_prescribed_shape_swims_faster_than_prescribed_curvature():
     shape = anguilla.simulate(prescribed_shape="sine", amplitude=0.025, n_links=20, t_end=6.0).mas
     curvature = anguilla.simulate(amplitude=0.025, n_links=20, t_end=6.0).mas
     assert shape > curvature + 0.05
+
+
+def test_the_deficit_goes_with_the_free_body_yaw_not_with_departure_from_the_shape():
+    # notebook 4.3.2's "not supported" verdict: a free rod that keeps its intrinsic shape almost
+    # exactly (E = 700 MPa) is not faster than the elastic base case, while the same shape with its
+    # orientation held (prescribed shape) is much faster; the free rods yaw, the held one does not
+    import anguilla
+
+    base = anguilla.simulate(amplitude=0.025, n_links=20, t_end=6.0)
+    stiff = anguilla.simulate(amplitude=0.025, n_links=20, t_end=6.0, youngs_modulus=700e6)
+    held = anguilla.simulate(prescribed_shape="sine", amplitude=0.025, n_links=20, t_end=6.0)
+    assert stiff.mas <= base.mas < held.mas - 0.05
+    assert np.degrees(stiff.yaw_amplitude()) > 5.0 and np.degrees(base.yaw_amplitude()) > 5.0
+    assert np.degrees(held.yaw_amplitude()) < 1.0
