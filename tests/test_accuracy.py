@@ -61,7 +61,7 @@ def test_richardson_extrapolation_is_more_accurate_than_either_run():
     assert abs(default.mas - limit) < 0.05 * abs(half.mas - limit)
     # the recorded estimate is the k/2 run's own error (to within a factor of two)
     est = default.steps["error_estimate"]
-    assert 0.5 < abs(half.mas - limit) / limit / est < 2.0 or abs(half.mas - limit) / limit < est
+    assert 0.5 < abs(half.mas - limit) / limit / est < 2.0
 
 
 def test_refinement_halves_the_step_until_the_runs_converge_as_k_squared():
