@@ -17,7 +17,7 @@ import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
-from anguilla import sweep
+from anguilla.collection import sweep
 
 ROOT = Path(__file__).resolve().parent
 TIMING_FILE = ROOT / "build" / "test-timing.json"

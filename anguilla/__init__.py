@@ -1,54 +1,49 @@
 """anguilla: McMillen & Holmes (2006), *An elastic rod model for anguilliform swimming*,
 reproduced as a tested library and a collection of notebooks.
 
-Modules, one per concept of the paper:
+The package is arranged by role, in the order of a call to ``anguilla.simulate``: what the rod is
+made of and how it is driven, the fluid around it, the simulator that steps it, and what is
+measured on the result. Each subpackage imports only from those above it in this list
+(``tests/test_layers.py`` checks it, imports inside functions included):
 
-- :mod:`anguilla.taylor` -- Taylor's resistive drag and swimming diagrams (Sect. 2.2, eqs. 8-15)
-- :mod:`anguilla.elliptic` -- Jacobi elliptic functions through mpmath, in the paper's modulus k
-- :mod:`anguilla.cnoidal` -- cnoidal travelling waves and the Melnikov function (Sect. 2.3, App. A)
-- :mod:`anguilla.body`, :mod:`anguilla.activation`, :mod:`anguilla.rod`, :mod:`anguilla.simulation`
-  -- the rod simulator (Sects. 3-4, App. B): ``anguilla.simulate(...)``, in three parts:
-  :mod:`anguilla.arguments` (checking and routing its arguments), :mod:`anguilla.stepper` (the
-  drivers: the extrapolated, fixed and adaptive schemes, the reference paths) and
-  :mod:`anguilla.result` (the samples and their diagnostics)
-- :mod:`anguilla.actuation`, :mod:`anguilla.forcing` -- the stepper's open seams: what sets the
-  preferred curvature each step (and may read the body: closed loops, muscles, reflexes) and the
-  external forces on the links, both compiled
-- :mod:`anguilla.lamprey_muscle` -- a force-generating lamprey muscle (Williams 2010: calcium,
-  force-length and force-velocity, a stiffening series element, work-dependent deactivation), driven
-  in isolation through imposed lengths and stimuli (beyond the paper); :mod:`anguilla.muscle_drive`
-  -- those muscles on the rod, left and right at every joint, their force difference the active
-  moment, driven by a travelling burst train, and their work as physiologists count it
-- :mod:`anguilla.muscle` -- links, muscles and calcium-driven curvature (Sects. 3.1-3.2)
-- :mod:`anguilla.intrinsic`, :mod:`anguilla.families` -- intrinsic shapes and the curvature
-  families of Fig. 7; :mod:`anguilla.linearised` -- the linearised rod (Sect. 3.4)
-- :mod:`anguilla.sweep`, :mod:`anguilla.cache`, :mod:`anguilla.experiments` -- parameter sweeps,
-  the data/ cache and the experiments of Sect. 4
-- :mod:`anguilla.units` -- SI <-> the paper's units (cm, s, MPa, g/cm^3)
-- :mod:`anguilla.style` -- the one matplotlib style of the collection
-- :mod:`anguilla.validation` -- checks of user input with clear errors
-- :mod:`anguilla.kinematics`, :mod:`anguilla.energetics` -- midline kinematics as experimentalists
-  measure them, and the energy balance, cost of transport and efficiency of a run (beyond the paper);
-  :mod:`anguilla.reactive` -- Lighthill's reactive (added-mass) forces on a given midline and on the
-  rod's links (``simulate(hydrodynamics="resistive+reactive")``)
-- :mod:`anguilla.catalogue` -- the notebooks of the collection
-- :mod:`anguilla.paper` -- numbers typed in from the paper (data/paper/), with provenance
+0. :mod:`anguilla.common` -- foundations: ``validation`` (checks of user input with clear errors),
+   ``units`` (SI <-> the paper's cm, s, MPa, g/cm^3), ``choices`` (the string options, numpy-free),
+   ``midline_table`` (long-format midline tables), ``published`` (numbers typed in from the paper
+   and the literature, data/paper/ and data/literature/, with provenance)
+1. :mod:`anguilla.theory` -- the paper's analysis: ``taylor`` (Taylor's resistive drag and
+   swimming diagrams, Sect. 2.2, eqs. 8-15), ``elliptic`` (Jacobi elliptic functions through
+   mpmath), ``cnoidal`` (cnoidal travelling waves and the Melnikov function, Sect. 2.3, App. A)
+2. :mod:`anguilla.shapes` -- preferred curvatures and shapes: ``intrinsic`` (intrinsic shapes,
+   Sect. 3.2), ``curvature`` (the curvature waveforms that drive the rod: sine, calcium, midline),
+   ``calcium`` (links, muscles and calcium-driven curvature, Sects. 3.1-3.2, eqs. 44-48),
+   ``profiles`` (the prescribed shapes of Sect. 4.1), ``families`` (the curvature families of Fig. 7)
+2. :mod:`anguilla.rod` -- the rod itself: ``body`` (geometry and material, the named bodies),
+   ``mechanics`` (the equations of motion, App. B), ``_kernels`` (their compiled form), ``linearised``
+   (the linearised rod and its dispersion relation, Sect. 3.4)
+3. :mod:`anguilla.fluids` -- the forces of the fluid: ``forcing`` (the compiled forcing protocol and
+   its forcings), ``resistive`` (Taylor's drag law, eqs. 8-9), ``reactive`` (Lighthill's
+   added-mass forces)
+3. :mod:`anguilla.drives` -- what sets the preferred curvature or the active moment each step:
+   ``actuation`` (the compiled actuation protocol, reflexes, feedback), ``williams`` (Williams'
+   lamprey muscle in isolation, 2010), ``muscles`` (those muscles on the rod, the burst train and the
+   CPG)
+4. :mod:`anguilla.analysis` -- what is measured on a run: ``kinematics`` (midline kinematics as
+   experimentalists measure them), ``energetics`` (the energy balance, cost of transport,
+   efficiency), ``muscle_work`` (the muscles' work and the neuromechanical phase lag)
+5. :mod:`anguilla.simulator` -- ``anguilla.simulate(...)`` (Sects. 3-4, App. B): ``simulation``
+   (the entry point), ``setup`` (checking and routing its arguments), ``routes`` (the drivers: the
+   extrapolated, fixed and adaptive schemes, the reference paths), ``prescribed`` (the
+   prescribed-shape route, eqs. 88-89), ``result`` (the samples and their diagnostics), ``modes``
+   (the simulator's free-free modes measured)
+6. :mod:`anguilla.collection` -- the collection's machinery: ``experiments`` (the points of the
+   notebooks' sweeps), ``sweep``, ``cache`` (data/), ``reproduce``, ``catalogue`` (the notebooks),
+   ``bench``, ``style`` (the one matplotlib style)
+7. the command line -- ``cli``, ``__main__``; beside everything, ``_bootstrap`` (the local
+   environment), ``_paths`` (the checkout's folders) and ``_aliases`` (the old module names)
 
-Layers (each module imports only from its own layer or below, without cycles; the command line
-is the one place that imports lazily, so that ``python3 -m anguilla`` can set up its environment
-before numpy is needed; ``tests/test_layers.py`` checks all of this, imports inside functions
-included):
-
-0. foundations -- ``validation``, ``units``, ``style``, ``paper``, ``catalogue``, ``_bootstrap``,
-   ``choices``
-1. theory and analysis -- ``taylor``, ``elliptic``, ``cnoidal``, ``intrinsic``, ``kinematics``,
-   ``reactive``
-2. body, activation and fluid -- ``body``, ``activation``, ``muscle``, ``fluid``, ``lamprey_muscle``
-3. rod mechanics and kernels -- ``rod``, ``_kernels``, ``prescribed``, ``energetics``,
-   ``actuation``, ``forcing``, ``muscle_drive``, ``result``, ``stepper``, ``arguments``
-4. the simulator -- ``simulation``, ``families``, ``linearised``
-5. experiments, sweeps, cache, bench -- ``experiments``, ``sweep``, ``cache``, ``bench``
-6. command line -- ``reproduce``, ``cli``, ``__main__``
+The short names ``anguilla.taylor``, ``anguilla.kinematics``, ``anguilla.experiments``, ... are the
+modules above by their old flat names, kept (``anguilla._aliases``): ``from anguilla import
+kinematics`` and ``import anguilla.stepper`` work as before.
 
 Submodules are imported on first use, so that ``python3 -m anguilla`` can check the Python
 version and set up its environment before numpy is needed. (Keep this file free of syntax
@@ -56,21 +51,21 @@ that old interpreters cannot parse.)
 """
 import importlib
 
+from anguilla import _aliases
+
 __version__ = "0.2.0"
 
-_SUBMODULES = ("taylor", "elliptic", "cnoidal", "units", "style", "validation", "catalogue",
-               "paper", "body", "activation", "rod", "simulation", "muscle", "prescribed",
-               "sweep", "cache", "experiments", "intrinsic", "linearised", "bench", "reproduce",
-               "families", "fluid", "kinematics", "energetics", "reactive", "actuation", "forcing",
-               "result", "stepper", "arguments", "choices",
-               "lamprey_muscle", "muscle_drive")
-_EXPORTS = {"simulate": "simulation", "SimulationResult": "simulation",
-            "SimulationError": "simulation", "AccuracyWarning": "simulation",
-            "DiscretisationWarning": "simulation"}
+_aliases.install()
+
+#: the subpackages by role (see above)
+SUBPACKAGES = ("common", "theory", "shapes", "rod", "fluids", "drives", "analysis", "simulator", "collection")
+_EXPORTS = {"simulate": "simulator.simulation", "SimulationResult": "simulator.simulation",
+            "SimulationError": "simulator.simulation", "AccuracyWarning": "simulator.simulation",
+            "DiscretisationWarning": "simulator.simulation"}
 
 
 def __getattr__(name):
-    if name in _SUBMODULES:
+    if name in _aliases.MOVED or name in SUBPACKAGES or name in ("cli",):
         return importlib.import_module("anguilla." + name)
     if name in _EXPORTS:
         return getattr(importlib.import_module("anguilla." + _EXPORTS[name]), name)
@@ -78,4 +73,4 @@ def __getattr__(name):
 
 
 def __dir__():
-    return sorted(list(globals()) + list(_SUBMODULES) + list(_EXPORTS))
+    return sorted(list(globals()) + list(_aliases.MOVED) + list(SUBPACKAGES) + list(_EXPORTS))

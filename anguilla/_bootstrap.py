@@ -17,8 +17,10 @@ import os
 import subprocess
 import sys
 
+from anguilla import _paths  # standard library only
+
 MIN_PYTHON = (3, 10)
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = str(_paths.ROOT)
 VENV = os.path.join(ROOT, ".venv")
 STAMP = os.path.join(VENV, "anguilla-environment.sha256")
 #: the kernel's display name: the one stored in every notebook's metadata, so that JupyterLab,

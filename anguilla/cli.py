@@ -28,8 +28,9 @@ import subprocess
 import sys
 
 from anguilla import __version__, _bootstrap
-from anguilla.choices import (ACTUATIONS, FEEDBACK_INPUTS, FEEDBACK_KINDS, HYDRODYNAMICS,  # numpy-free:
-                              KINEMATICS_FRAMES, NAMED_BODIES, SCHEMES, SINE_ACTIVATIONS)  # --help stays fast
+# numpy-free:
+# --help stays fast
+from anguilla.common.choices import (ACTUATIONS, FEEDBACK_INPUTS, FEEDBACK_KINDS, HYDRODYNAMICS, KINEMATICS_FRAMES, NAMED_BODIES, SCHEMES, SINE_ACTIVATIONS)
 
 
 def _parser():
@@ -89,7 +90,7 @@ def _parser():
     sim.add_argument("--elliptic", action="store_true",
                      help="keep the height a at its head value while b tapers (circular=False)")
     sim.add_argument("--body", default=None, choices=list(NAMED_BODIES),
-                     help="a body with a published width profile instead of the paper's rod (anguilla.body.named_body; "
+                     help="a body with a published width profile instead of the paper's rod (anguilla.rod.body.named_body; "
                      "--length, --n-links, --youngs-modulus and --damping-coefficient still apply)")
     sim.add_argument("--height-ratio", type=float, default=None,
                      help="the named body's half-height over its half-width, (0, 5] (default 1; --body only)")
@@ -103,7 +104,7 @@ def _parser():
     sim.add_argument("--actuation", default="preferred-curvature", choices=list(ACTUATIONS),
                      help="what bends the rod: the paper's preferred curvature (default), lamprey muscles on both "
                      "sides of every joint driven by prescribed motoneuron bursts travelling one wave per body "
-                     "(lamprey-muscles), or by a CPG chain of phase oscillators (cpg); anguilla.muscle_drive")
+                     "(lamprey-muscles), or by a CPG chain of phase oscillators (cpg); anguilla.drives.muscles")
     sim.add_argument("--duty", type=float, default=None,
                      help="fraction of each cycle a side's muscles are stimulated, in (0, 0.5] (default 0.36, "
                      "the lamprey's; lamprey-muscles and cpg only)")
@@ -142,7 +143,7 @@ def _parser():
                      help="use the current Python environment instead of the checkout's .venv")
 
     ben = sub.add_parser("bench", help="time the simulator against a baseline and print a table",
-                         description="Benchmark of the rod simulator (see anguilla.bench).")
+                         description="Benchmark of the rod simulator (see anguilla.collection.bench).")
     ben.add_argument("--quick", action="store_true", help="N = 20, 40, 80 only, 1 repeat")
     ben.add_argument("--full-baseline", action="store_true",
                      help="run the RK45 baseline over the whole 10 s (about 5 minutes)")
@@ -157,7 +158,7 @@ def _parser():
 
     kin = sub.add_parser(
         "kinematics", help="kinematics of a digitised midline (CSV: t, point, x, y), per tail-beat cycle",
-        description="Analyse a digitised swimming midline as experimental papers do (anguilla.kinematics."
+        description="Analyse a digitised swimming midline as experimental papers do (anguilla.analysis.kinematics."
         "analyse): frequency, speed, body wavelength, slip, stride, tail amplitude, Strouhal number, yaw "
         "and recoil, over the whole record and per tail-beat cycle. FILE is a CSV table with one row per "
         "point per frame: columns t (s), point (1 = head ... n = tail), x and y (x_mm, x_cm, x_m: the "
@@ -202,7 +203,7 @@ def _whole_seconds(args):
 
 
 def _cmd_list():
-    from anguilla import catalogue
+    from anguilla.collection import catalogue
 
     for nb in catalogue.NOTEBOOKS:
         print(f"{nb.file:45s} Sect. {nb.section:12s} {nb.figures}  "
@@ -211,7 +212,7 @@ def _cmd_list():
 
 
 def _cmd_reproduce(args):
-    from anguilla import reproduce, sweep
+    from anguilla.collection import reproduce, sweep
 
     if args.jobs is None:
         args.jobs = min(sweep.available_cores(), 4)
@@ -236,7 +237,7 @@ def _cmd_reproduce(args):
         return 2
     import time
 
-    from anguilla import cache
+    from anguilla.collection import cache
 
     start = time.time()
     outcomes = reproduce.reproduce(
@@ -268,7 +269,7 @@ def _cmd_simulate(args):
 
     from pathlib import Path
 
-    from anguilla import simulation
+    from anguilla.simulator import simulation
 
     output = None
     if args.output is not None:
@@ -368,7 +369,7 @@ def _geometry(args):
         if value != default:
             raise ValueError(f"{name} {value} would be ignored with --body {args.body}, whose width profile is "
                              "published (give --height-ratio or --fin-depth instead)")
-    from anguilla import body as bodymod
+    from anguilla.rod import body as bodymod
 
     return {"body": bodymod.named_body(args.body, **rod, height_ratio=1.0 if args.height_ratio is None else args.height_ratio,
                                        fin_depth=0.0 if args.fin_depth is None else args.fin_depth)}
@@ -391,7 +392,8 @@ def _drive(args):
         return {"amplitude": 0.025 if args.amplitude is None else args.amplitude,
                 "activation": args.activation or "constant-curvature",
                 "mean_curvature": 0.0 if args.mean_curvature is None else args.mean_curvature}
-    from anguilla import muscle_drive as md, validation
+    from anguilla.drives import muscles as md
+    from anguilla.common import validation
 
     # one burst wave per body, as the paper's preferred curvature (wavelength l)
     length = validation.real("length", args.length, 0.0, 1.0e3, low_open=True)  # the burst wave's length too
@@ -406,7 +408,7 @@ def _drive(args):
 def _cmd_kinematics(args):
     import warnings
 
-    from anguilla import kinematics
+    from anguilla.analysis import kinematics
 
     try:
         t, x, y, dropped = kinematics.read_midline_csv(args.csv, units=args.units)
@@ -437,7 +439,7 @@ def _cmd_kinematics(args):
 def _cmd_test(extra):
     import os
 
-    from anguilla import sweep
+    from anguilla.collection import sweep
 
     command = [sys.executable, "-m", "pytest"] + list(extra)
     # the test workers share the cores (pytest-xdist): one BLAS thread each (sweep.SINGLE_THREADED)
@@ -466,7 +468,7 @@ def main(argv=None):
     if args.command == "simulate":
         return _cmd_simulate(args)
     if args.command == "bench":
-        from anguilla import bench
+        from anguilla.collection import bench
 
         if args.work_precision:
             bench.work_precision()
@@ -480,7 +482,7 @@ def main(argv=None):
     if args.command == "kinematics":
         return _cmd_kinematics(args)
     if args.command == "refresh":
-        from anguilla import reproduce
+        from anguilla.collection import reproduce
 
         if not _whole_seconds(args):
             return 2

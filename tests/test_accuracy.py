@@ -1,4 +1,4 @@
-"""The accuracy contract of the default time integration (anguilla.simulation, notebook 4.2).
+"""The accuracy contract of the default time integration (anguilla.simulator.simulation, notebook 4.2).
 
 The default (SBDF2 runs at 2k, k, k/2; the last two Richardson-extrapolated; steps halved until
 the runs converge as k^2) must give the MAS within 1e-3
@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 
 import anguilla
-from anguilla import activation, experiments, muscle, simulation
+from anguilla.shapes import calcium, curvature
+from anguilla.collection import experiments
+from anguilla.simulator import simulation
 
 
 @pytest.mark.parametrize("case", [
@@ -33,7 +35,7 @@ def test_default_meets_the_accuracy_contract(case):
 
 
 def test_the_committed_accuracy_map_meets_the_contract():
-    from anguilla import cache
+    from anguilla.collection import cache
 
     meta, result = cache.load("accuracy-map")
     assert meta["key"] == cache.cache_key("accuracy-map", experiments.accuracy_grid(),
@@ -74,7 +76,7 @@ def test_refinement_halves_the_step_until_the_runs_converge_as_k_squared():
     assert stiff.steps["refinements"] >= 1
     assert stiff.steps["convergence_ratio"] >= simulation.ORDER_RATIO_MIN
     # a stiff rod starts with steps that resolve its first bending oscillation
-    body = anguilla.body.make_body(youngs_modulus=700e6)
+    body = anguilla.rod.body.make_body(youngs_modulus=700e6)
     hard = anguilla.simulate(t_end=0.6, youngs_modulus=700e6)
     assert hard.steps["min_step"] <= simulation.BENDING_RESOLUTION / simulation.first_bending_frequency(body)
 
@@ -103,16 +105,16 @@ def test_locally_adaptive_step_converges_as_the_tolerance_falls():
 def test_table_activation_path_matches_the_sine_grid_path():
     # any activation other than the sine is interpolated from a time table of (kappa, kappa_t):
     # the same sine given as a plain callable must give the same run to interpolation error
-    body = anguilla.body.make_body()
-    sine = activation.sine_activation(0.025, body)
-    plain = activation.CallableCurvature(sine, rate=sine.rate)
+    body = anguilla.rod.body.make_body()
+    sine = curvature.sine_activation(0.025, body)
+    plain = curvature.CallableCurvature(sine, rate=sine.rate)
     a = anguilla.simulate(t_end=2.0, activation=sine)
     b = anguilla.simulate(t_end=2.0, activation=plain)
     np.testing.assert_allclose(b.com, a.com, rtol=0, atol=1e-9)
 
 
 def test_muscle_activation_meets_the_contract():
-    act = muscle.MuscleActivation(amplitude=0.02)
+    act = calcium.MuscleActivation(amplitude=0.02)
     limit = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", simulation.AccuracyWarning)
@@ -148,11 +150,11 @@ def test_parameters_record_every_argument():
     json.dumps(res.parameters)  # plain data, savable as provenance
 
 
-# --- the default scheme, "tolerance" (anguilla.stepper.TOLERANCE_STEP) ---------------------------
+# --- the default scheme, "tolerance" (anguilla.simulator.routes.TOLERANCE_STEP) ---------------------------
 
 def _map_limit(**changed):
     """The dt -> 0 limit of the accuracy map's point with these parameters (data/accuracy-map.json)."""
-    from anguilla import cache, experiments
+    from anguilla.collection import cache, experiments
 
     _, stored = cache.load("accuracy-map")
     wanted = {**experiments.accuracy_grid()[0], **changed}

@@ -1,17 +1,20 @@
-"""The open stepper's seams: actuations that read the body, and forcings (anguilla.actuation,
-anguilla.forcing, anguilla._kernels.run)."""
+"""The open stepper's seams: actuations that read the body, and forcings (anguilla.drives.actuation,
+anguilla.fluids.forcing, anguilla.rod._kernels.run)."""
 import numba
 import numpy as np
 import pytest
 
 import anguilla
-from anguilla import _kernels, activation, actuation, fluid, forcing
+from anguilla.rod import _kernels
+from anguilla.shapes import curvature as act
+from anguilla.drives import actuation
+from anguilla.fluids import forcing, resistive
 
 SHORT = dict(n_links=20, t_end=1.0)
 
 
 def _sine(**kw):
-    return activation.SineCurvature(0.025, 0.2, frequency=2.0, **kw)
+    return act.SineCurvature(0.025, 0.2, frequency=2.0, **kw)
 
 
 def test_the_explicit_sine_actuation_is_the_default_drive_exactly():
@@ -65,7 +68,7 @@ def test_closed_loop_agrees_with_the_scipy_reference_at_the_exact_state():
     assert errors[1] < errors[0] / 4  # and the gain converges to the reference (Richardson: ~k^3)
 
 
-@pytest.mark.filterwarnings("ignore::anguilla.simulation.AccuracyWarning")  # dt is coarse on purpose
+@pytest.mark.filterwarnings("ignore::anguilla.simulator.simulation.AccuracyWarning")  # dt is coarse on purpose
 def test_the_actuation_state_converges_at_second_order():
     fb = actuation.CurvatureFeedback(_sine(), target=30.0, time_constant=0.2)
     kw = dict(n_links=12, t_end=0.4)
@@ -102,7 +105,7 @@ class _Halved(actuation.Actuation):
     def __init__(self, curvature):
         self.inner, self.frequency = actuation.SineActuation(curvature), curvature.frequency
         # the rod starts at rest in the shape of the curvature it is driven with
-        self.curvature = activation.CallableCurvature(lambda s, t: 0.5 * curvature(s, t))
+        self.curvature = act.CallableCurvature(lambda s, t: 0.5 * curvature(s, t))
 
     def parameters(self, body, t_start, t_stop, reach):
         return self.inner.parameters(body, t_start, t_stop, reach)
@@ -178,7 +181,7 @@ def test_an_actuation_written_in_a_notebook_cell_runs_in_the_compiled_loop(tmp_p
     from nbclient import NotebookClient
     from nbformat.v4 import new_code_cell, new_notebook
 
-    from anguilla import reproduce
+    from anguilla.collection import reproduce
 
     nb = new_notebook(cells=[new_code_cell(USER_CELL)])
     NotebookClient(nb, timeout=300, kernel_name="python3", startup_timeout=reproduce.KERNEL_START_TIMEOUT,

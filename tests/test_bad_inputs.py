@@ -12,8 +12,13 @@ import numpy as np
 import pytest
 
 import anguilla
-from anguilla import (activation, body, cli, cnoidal, experiments, linearised, muscle, simulation,
-                      sweep, taylor, validation)
+from anguilla.shapes import calcium, curvature
+from anguilla.rod import body
+from anguilla import cli
+from anguilla.theory import cnoidal, taylor
+from anguilla.collection import experiments, sweep
+from anguilla.simulator import simulation
+from anguilla.common import validation
 
 nan, inf = float("nan"), float("inf")
 sim = anguilla.simulate
@@ -88,14 +93,14 @@ LIBRARY = [
     (lambda: cnoidal.melnikov(0.3, k=1.5), r"k \(elliptic modulus\) = 1\.5 is out of range"),
     (lambda: cnoidal.melnikov(0.3, k=0.7, method="simpson"), r"method = 'simpson' is not one of"),
     # muscles, activations, bodies, experiments, sweeps
-    (lambda: muscle.MuscleActivation(amplitude=-1.0), r"amplitude = -1\.0 is out of range"),
-    (lambda: muscle.MuscleActivation(duty_cycle=2.0), r"duty_cycle = 2\.0 is out of range"),
-    (lambda: activation.CallableCurvature(5), r"activation = 5 must be callable"),
+    (lambda: calcium.MuscleActivation(amplitude=-1.0), r"amplitude = -1\.0 is out of range"),
+    (lambda: calcium.MuscleActivation(duty_cycle=2.0), r"duty_cycle = 2\.0 is out of range"),
+    (lambda: curvature.CallableCurvature(5), r"activation = 5 must be callable"),
     (lambda: body.make_body(circular="no"), r"circular = 'no' must be True or False"),
     (lambda: body.make_body(taper=1.0), r"taper = 1\.0 is out of range"),
     (lambda: experiments.amplitude_for("sine", -0.1, 0.2), r"b_over_lambda = -0\.1 is out of range"),
     (lambda: experiments.amplitude_for("circle", 0.1, 0.2), r"'circle' is not one of"),
-    (lambda: linearised.measure_mode(mode=0), r"mode = 0 is out of range"),
+    (lambda: modes.measure_mode(mode=0), r"mode = 0 is out of range"),
     (lambda: sweep.grid_points({}), r"grid = \{\} is empty"),
     (lambda: sweep.sweep(abs, {"x": []}), r"grid\['x'\] is empty"),
     (lambda: validation.sequence("P_values", 3000), r"P_values = 3000 must be a list"),
@@ -222,7 +227,7 @@ def test_cli_bad_input_is_one_error_line_and_exit_code_2(argv, match):
 
 
 def test_a_notebook_named_twice_runs_once():
-    from anguilla import reproduce
+    from anguilla.collection import reproduce
 
     assert len(reproduce.resolve(["explore", "explore.ipynb"])) == 1
 
@@ -230,7 +235,9 @@ def test_a_notebook_named_twice_runs_once():
 # --- every public callable of the analysis modules and of SimulationResult has its bad-input cases ---
 import inspect  # noqa: E402
 
-from anguilla import energetics, kinematics, reactive  # noqa: E402
+from anguilla.analysis import energetics, kinematics  # noqa: E402
+from anguilla.fluids import reactive
+from anguilla.simulator import modes
 
 
 @pytest.fixture(scope="module")
@@ -290,7 +297,7 @@ API_CASES = {
         (lambda r, t, x, y: energetics.analyse(r, 1.5), r"periods = 1\.5 must be an integer"),
     ],
     "energetics.least_power": [
-        (lambda r, t, x, y: energetics.least_power("b", r.body_force, 0.1), r"body = 'b' must be an anguilla.body.Body"),
+        (lambda r, t, x, y: energetics.least_power("b", r.body_force, 0.1), r"body = 'b' must be an anguilla.rod.body.Body"),
         (lambda r, t, x, y: energetics.least_power(r.body, r.body_force, "fast"), r"speed = 'fast' must be a real number"),
     ],
     "SimulationResult.shapes": [

@@ -1,8 +1,8 @@
-"""anguilla.body (Sects. 3.1, 4): masses, inertias, stiffness and damping of the discretised rod."""
+"""anguilla.rod.body (Sects. 3.1, 4): masses, inertias, stiffness and damping of the discretised rod."""
 import numpy as np
 import pytest
 
-from anguilla import body as bodymod
+from anguilla.rod import body as bodymod
 
 
 def test_uniform_circular_rod_has_the_closed_form_properties():
@@ -69,8 +69,8 @@ def _integrate(f, n=200_001):
 
 @pytest.mark.parametrize("name,column", [("american-eel", "eel"), ("sea-lamprey-ammocoete", "ammocoete")])
 def test_a_named_body_has_the_published_width_and_converges_to_its_mass(name, column):
-    from anguilla import paper
-    widths = paper.body_widths()
+    from anguilla.common import published
+    widths = published.body_widths()
     L = 0.2
     body = bodymod.named_body(name, length=L, n_links=40)
     # the half-width at the link midpoints is half the published width, interpolated
@@ -90,7 +90,7 @@ def test_a_named_body_has_the_published_width_and_converges_to_its_mass(name, co
 
 
 def test_the_median_fin_adds_depth_for_the_water_only():
-    from anguilla import reactive
+    from anguilla.fluids import reactive
     L, fin = 0.2, 0.03
     bare = bodymod.named_body("american-eel", n_links=40)
     finned = bodymod.named_body("american-eel", n_links=40, fin_depth=fin, fin_start=0.5)
@@ -135,7 +135,7 @@ def test_simulate_takes_a_body_and_refuses_what_it_would_ignore():
         anguilla.simulate(body=eel, radius=0.02, t_end=0.6)
     with pytest.raises(ValueError, match=r"n_links = 20, taper = 0\.3 would be ignored"):
         anguilla.simulate(body=eel, n_links=20, taper=0.3, t_end=0.6)
-    with pytest.raises(ValueError, match=r"body = 'eel' must be an anguilla.body.Body"):
+    with pytest.raises(ValueError, match=r"body = 'eel' must be an anguilla.rod.body.Body"):
         anguilla.simulate(body="eel", t_end=0.6)
     with pytest.raises(ValueError, match=r"'constant-activation' is defined for the paper's linearly tapered rod"):
         anguilla.simulate(body=eel, activation="constant-activation", t_end=0.6)

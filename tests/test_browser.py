@@ -24,7 +24,7 @@ from pathlib import Path
 
 import pytest
 
-from anguilla import catalogue
+from anguilla.collection import catalogue
 
 pytestmark = pytest.mark.browser
 

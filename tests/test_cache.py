@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from anguilla import cache
+from anguilla.collection import cache
 
 FILES = sorted(p.stem for p in (Path(cache.DATA_DIR)).glob("*.json"))
 

@@ -10,7 +10,8 @@ import pytest
 from nbformat.v4 import new_code_cell, new_notebook
 
 import anguilla
-from anguilla import _bootstrap, reproduce
+from anguilla import _bootstrap
+from anguilla.collection import reproduce
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -34,7 +35,7 @@ def test_version_and_help():
 def test_list_names_every_notebook():
     out = _run("list")
     assert out.returncode == 0
-    for nb in anguilla.catalogue.NOTEBOOKS:
+    for nb in anguilla.collection.catalogue.NOTEBOOKS:
         assert nb.file in out.stdout
 
 
@@ -145,7 +146,7 @@ def test_simulate_command_prints_summary_and_writes_results(tmp_path):
 def test_bench_runs_and_prints_its_table():
     import io
 
-    from anguilla import bench
+    from anguilla.collection import bench
 
     stream = io.StringIO()
     rows = bench.run(sizes=(10, 40), t_end=1.0, repeats=1, baseline_time=0.005, stream=stream)
@@ -157,7 +158,7 @@ def test_bench_runs_and_prints_its_table():
 def test_work_precision_bench_prints_and_plots(tmp_path):
     import io
 
-    from anguilla import bench
+    from anguilla.collection import bench
 
     stream = io.StringIO()
     rows = bench.work_precision(cases=((0.025, "base"),), t_end=1.0, repeats=1, stream=stream,
@@ -185,9 +186,10 @@ def test_every_module_is_reachable_from_the_package():
 def test_simulate_command_takes_the_fluid_model():
     import json
 
-    from anguilla import cli, simulation
+    from anguilla import cli
+    from anguilla.simulator import simulation
 
-    assert cli.HYDRODYNAMICS is simulation.HYDRODYNAMICS  # one list, anguilla.choices
+    assert cli.HYDRODYNAMICS is simulation.HYDRODYNAMICS  # one list, anguilla.common.choices
     out = _run("simulate", "--n-links", "10", "--t-end", "1.0", "--json", "--hydrodynamics", "resistive+reactive")
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout)
@@ -214,7 +216,7 @@ def test_simulate_command_refuses_a_crumpling_rod_in_one_line_and_names_the_flui
 
 
 def test_the_choices_the_command_line_offers_need_no_numpy():
-    code = "import sys, anguilla.choices, anguilla.cli; assert 'numpy' not in sys.modules, 'numpy imported'"
+    code = "import sys, anguilla.common.choices, anguilla.cli; assert 'numpy' not in sys.modules, 'numpy imported'"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
 
@@ -224,7 +226,8 @@ def test_simulate_command_takes_the_muscle_and_cpg_drives():
     import json
 
     import anguilla
-    from anguilla import cli, muscle_drive as md
+    from anguilla import cli
+    from anguilla.drives import muscles as md
 
     assert cli.FEEDBACK_KINDS == md.FEEDBACK_KINDS and cli.FEEDBACK_INPUTS == md.FEEDBACK_INPUTS
     common = ["--n-links", "10", "--t-end", "1.0", "--youngs-modulus", "2e5", "--scheme", "extrapolated", "--json"]
@@ -246,7 +249,9 @@ def test_kinematics_command_reads_a_midline_table_as_the_library_does(tmp_path):
     import io
     from contextlib import redirect_stderr, redirect_stdout
 
-    from anguilla import cli, kinematics, paper
+    from anguilla import cli
+    from anguilla.analysis import kinematics
+    from anguilla.common import published
 
     path = str(Path(_bootstrap.ROOT) / "data" / "literature" / "fishmechr-lamprey-trial.csv")
     out, err = io.StringIO(), io.StringIO()
@@ -254,7 +259,7 @@ def test_kinematics_command_reads_a_midline_table_as_the_library_does(tmp_path):
         code = cli.main(["kinematics", path, "--posterior-from", "0.2"])
     assert code == 0, err.getvalue()
     assert "frames 0-1 of the table have no tracked point" in err.getvalue()
-    trial = paper.lamprey_trial()
+    trial = published.lamprey_trial()
     k = kinematics.analyse(trial.t, trial.x, trial.y, posterior_from=0.2)
     assert k.summary() in out.getvalue()
     assert out.getvalue().count("  cycle ") == len(k.cycles) == 4
@@ -275,9 +280,10 @@ def test_kinematics_command_reads_a_midline_table_as_the_library_does(tmp_path):
 def test_simulate_command_takes_a_named_body():
     import json
 
-    from anguilla import body, cli
+    from anguilla.rod import body
+    from anguilla import cli
 
-    assert tuple(body.NAMED_BODIES) == cli.NAMED_BODIES  # one list, anguilla.choices
+    assert tuple(body.NAMED_BODIES) == cli.NAMED_BODIES  # one list, anguilla.common.choices
     out = _run("simulate", "--n-links", "12", "--t-end", "1.0", "--json", "--body", "american-eel", "--fin-depth", "0.03",
                "--hydrodynamics", "resistive+reactive")
     assert out.returncode == 0, out.stderr

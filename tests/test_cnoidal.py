@@ -1,11 +1,11 @@
-"""anguilla.cnoidal (Sect. 2.3, App. A) against exact results."""
+"""anguilla.theory.cnoidal (Sect. 2.3, App. A) against exact results."""
 import math
 
 import mpmath
 import numpy as np
 import pytest
 
-from anguilla import cnoidal, elliptic
+from anguilla.theory import cnoidal, elliptic
 
 DPS = 40
 

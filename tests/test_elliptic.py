@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy import special
 
-from anguilla import elliptic
+from anguilla.theory import elliptic
 
 DPS = 40
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import anguilla
-from anguilla import taylor
+from anguilla.theory import taylor
 
 
 @pytest.mark.parametrize("kwargs", [dict(), dict(taper=0.5, circular=False, activation="constant-activation"),
@@ -32,7 +32,7 @@ def test_energy_balance_closes_over_whole_periods(kwargs):
 
 def test_without_fluid_no_power_goes_to_the_fluid_and_the_activation_feeds_the_damping():
     res = anguilla.simulate(n_links=10, t_end=3.0, fluid=False)
-    from anguilla import kinematics
+    from anguilla.analysis import kinematics
 
     with pytest.warns(kinematics.KinematicsWarning, match="cost of transport is NaN"):
         e = res.energetics()

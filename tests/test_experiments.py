@@ -2,7 +2,9 @@
 import numpy as np
 import pytest
 
-from anguilla import experiments, prescribed, taylor
+from anguilla.collection import experiments
+from anguilla.theory import taylor
+from anguilla.shapes import profiles
 
 
 def test_amplitude_for_inverts_eq14_and_the_shapes_own_wavelength():
@@ -11,7 +13,7 @@ def test_amplitude_for_inverts_eq14_and_the_shapes_own_wavelength():
         float(taylor.amplitude_from_b_over_lambda(r, 0.2)), rel=1e-12)
     for shape in ("sine-of-curvature", "square-wave"):
         B = experiments.amplitude_for(shape, r, 0.2)
-        assert B / prescribed.Profile(shape, B, 0.2).wavelength == pytest.approx(r, rel=1e-9)
+        assert B / profiles.Profile(shape, B, 0.2).wavelength == pytest.approx(r, rel=1e-9)
     with pytest.raises(ValueError, match="b_over_lambda = 5.0 is out of range for the square-wave"):
         experiments.amplitude_for("square-wave", 5.0, 0.2)
 
@@ -39,7 +41,7 @@ def test_swimmer_point_scales_the_amplitude_with_the_wavelength_and_closes_the_e
         # the speed along the slow heading (the kinematics' default frame) is the mass centre's displacement
         # over the window (the MAS's V) times the cosine of the angle between them: measured 1e-8 below 1 here
         assert out["speed_m_s"] == pytest.approx(out["mas"] * out["wave_speed_u_m_s"], rel=1e-7)
-        # the cost of transport divides by the displacement's speed (anguilla.energetics)
+        # the cost of transport divides by the displacement's speed (anguilla.analysis.energetics)
         assert out["cost_of_transport_j_kg_m"] == pytest.approx(
             out["active_power_w"] / (out["mass_kg"] * out["mas"] * out["wave_speed_u_m_s"]), rel=1e-9)
 
@@ -70,7 +72,8 @@ def test_hydrodynamics_point_adds_the_reactive_model_and_closes_the_energy():
 def test_every_point_that_returns_a_mas_declares_its_accuracy_floor():
     # the reproduction compares a MAS as the simulator's contract measures it: relative, with the
     # floor MAS_FLOOR (a swimmer slower than 0.01 u is compared absolutely); sweep.floors
-    from anguilla import simulation, sweep
+    from anguilla.simulator import simulation
+    from anguilla.collection import sweep
 
     for name in ("prescribed_point", "turning_point", "swim_point", "swimmer_point", "midline_swimmer_point",
                  "hydrodynamics_point", "accuracy_point"):
@@ -82,7 +85,7 @@ def test_every_point_that_returns_a_mas_declares_its_accuracy_floor():
 
 def test_a_run_too_short_for_its_analysis_window_is_refused_before_any_work(monkeypatch):
     # it was found only after the run: "periods = 2 is out of range: allowed [1, 1]"
-    from anguilla import simulation
+    from anguilla.simulator import simulation
 
     def no_run(**kwargs):
         raise AssertionError("simulate was called")
@@ -105,7 +108,7 @@ def test_body_swimmer_point_on_the_rod_is_midline_swimmer_point():
 
 
 def test_body_swimmer_point_builds_the_named_body_it_is_given():
-    from anguilla import body as bodymod
+    from anguilla.rod import body as bodymod
     row = experiments.body_swimmer_point(body="american-eel", height_ratio=2.0, fin_depth=0.03, n_links=12, t_end=2.0,
                                          hydrodynamics="resistive+reactive")
     eel = bodymod.named_body("american-eel", n_links=12, height_ratio=2.0, fin_depth=0.03)

@@ -1,8 +1,8 @@
-"""anguilla.families (Sect. 3.2, Fig. 7): the four curvature families."""
+"""anguilla.shapes.families (Sect. 3.2, Fig. 7): the four curvature families."""
 import numpy as np
 import pytest
 
-from anguilla import families, intrinsic
+from anguilla.shapes import families, intrinsic
 
 
 def _finite_difference_curvature(shape):

@@ -1,13 +1,13 @@
-"""anguilla.intrinsic (Sect. 3.2): the shape of a curvature, against closed forms and limits."""
+"""anguilla.shapes.intrinsic (Sect. 3.2): the shape of a curvature, against closed forms and limits."""
 import numpy as np
 import pytest
 
-from anguilla import activation, intrinsic, muscle
+from anguilla.shapes import calcium, curvature, intrinsic
 
 
 def test_sine_shape_is_the_sine_of_eq14():
     B, l = 0.03, 0.2
-    curv = activation.SineCurvature(B, l)
+    curv = curvature.SineCurvature(B, l)
     shape = intrinsic.shape_from_curvature(curv.intrinsic, l, points=16001)
     assert shape.wavelength == pytest.approx(curv.wavelength, rel=1e-7)
     # y0 is B sin(2 pi x / lambda), up to a shift in x
@@ -27,8 +27,8 @@ def test_straight_and_circular_limits():
 
 
 def test_more_spikes_raise_amplitude_and_shorten_the_wavelength():
-    lo = muscle.MuscleActivation(spike_rate=25.0, amplitude=0.015)
-    hi = muscle.MuscleActivation(spike_rate=50.0, gain=lo.gain)
+    lo = calcium.MuscleActivation(spike_rate=25.0, amplitude=0.015)
+    hi = calcium.MuscleActivation(spike_rate=50.0, gain=lo.gain)
     a = intrinsic.shape_from_curvature(lambda xi: lo(xi, 0.0), 0.2)
     b = intrinsic.shape_from_curvature(lambda xi: hi(xi, 0.0), 0.2)
     assert a.amplitude == pytest.approx(0.015, rel=1e-6)
@@ -42,4 +42,4 @@ def test_bad_input_is_named():
     with pytest.raises(ValueError, match="length = -1"):
         intrinsic.shape_from_curvature(np.zeros, -1.0)
     with pytest.raises(ValueError, match="amplitude = 0.2"):
-        muscle.MuscleActivation(amplitude=0.2)
+        calcium.MuscleActivation(amplitude=0.2)

@@ -1,10 +1,11 @@
-"""The compiled kernels (anguilla._kernels) against the numpy/Python routes they replace."""
+"""The compiled kernels (anguilla.rod._kernels) against the numpy/Python routes they replace."""
 import numpy as np
 import pytest
 
 import anguilla
 from helpers import rod_state  # tests/helpers.py (tests/ is on sys.path under pytest)
-from anguilla import _kernels, body as bodymod, rod, simulation
+from anguilla.rod import _kernels, body as bodymod, mechanics
+from anguilla.simulator import simulation
 
 
 @pytest.mark.parametrize("n", [2, 3, 12])
@@ -18,7 +19,7 @@ def test_compiled_reduced_solver_matches_the_augmented_system(n):
     off = -rng.uniform(size=n - 1) * body.inertia.mean() * 0.3
     rx, ry, rphi = rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-6
     cx, cy = rng.normal(size=n - 1), rng.normal(size=n - 1)
-    ax, ay, aphi, _, _ = rod.solve_augmented(body, phi, w, off, rx, ry, rphi, cx, cy)
+    ax, ay, aphi, _, _ = mechanics.solve_augmented(body, phi, w, off, rx, ry, rphi, cx, cy)
     band = np.zeros((3 * n - 2, 2 * _kernels.BANDS + 1))
     out = rphi.copy()
     ax1, ay1 = _kernels.reduced_solve(band, np.zeros(3 * n - 2), np.sin(phi), np.cos(phi), body.h,
@@ -32,7 +33,7 @@ def test_compiled_reduced_solver_matches_the_augmented_system(n):
 def test_compiled_solver_with_added_mass_matches_the_augmented_system(n):
     # with the reactive model's added mass the kernel's 2 x 2 elimination (4 bands) must agree
     # with the augmented system of rod.py, where the added mass is a block of the matrix
-    from anguilla import reactive
+    from anguilla.fluids import reactive
 
     rng = np.random.default_rng(5)
     body = bodymod.make_body(n_links=n, taper=0.4)
@@ -42,7 +43,7 @@ def test_compiled_solver_with_added_mass_matches_the_augmented_system(n):
     off = -rng.uniform(size=n - 1) * body.inertia.mean() * 0.3
     rx, ry, rphi = rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-6
     cx, cy = rng.normal(size=n - 1), rng.normal(size=n - 1)
-    ax, ay, aphi, _, _ = rod.solve_augmented(body, phi, w, off, rx, ry, rphi, cx, cy, added=links)
+    ax, ay, aphi, _, _ = mechanics.solve_augmented(body, phi, w, off, rx, ry, rphi, cx, cy, added=links)
     band = np.zeros((3 * n - 2, 2 * _kernels.BANDS_ADDED + 1))
     out = rphi.copy()
     ax1, ay1 = _kernels.reduced_solve_added(band, np.zeros(3 * n - 2), np.sin(phi), np.cos(phi), body.h,
@@ -53,7 +54,7 @@ def test_compiled_solver_with_added_mass_matches_the_augmented_system(n):
     assert ay1 == pytest.approx(ay[0], rel=1e-10, abs=1e-12)
     # and the compiled explicit forces are the link model's
     phid, vx1, vy1 = rng.normal(size=n) * 3, 0.1, -0.05
-    vx, vy = rod.velocities(body.h, vx1, vy1, phi, phid)
+    vx, vy = mechanics.velocities(body.h, vx1, vy1, phi, phid)
     fx, fy, tq = np.zeros(n), np.zeros(n), np.zeros(n)
     _kernels.reactive_forces(body.h, links.mass_per_length, np.sin(phi), np.cos(phi), phid, vx, vy, fx, fy, tq)
     for mine, ref in zip((fx, fy, tq), links.forces(phi, phid, vx, vy)):
@@ -79,7 +80,7 @@ def test_compiled_right_hand_side_equals_the_numpy_accelerations():
     y = np.concatenate([[0.01, -0.02], phi, [vx1, vy1], phid])
     out = _kernels.rhs(body.h, body.mass, body.inertia, body.EI, body.delta, body.a_nodes, True,
                        1e3, 1e-3, 1.0, y, kappa, np.zeros_like(y))
-    ax, ay, aphi = rod.accelerations(body, phi, phid, vx1, vy1, kappa, simulation.taylor_drag_law(body))
+    ax, ay, aphi = mechanics.accelerations(body, phi, phid, vx1, vy1, kappa, simulation.taylor_drag_law(body))
     np.testing.assert_allclose(out[:15], y[15:], rtol=0, atol=0)
     scale = np.abs(aphi).max()
     np.testing.assert_allclose(out[17:], aphi, rtol=0, atol=1e-11 * scale)

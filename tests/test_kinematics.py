@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import anguilla
-from anguilla import kinematics
+from anguilla.analysis import kinematics
 
 L, LAM, F, U = 0.2, 0.15, 2.0, 0.1
 
@@ -404,11 +404,11 @@ def test_a_dropped_frame_is_named():
 
 
 def test_the_fishmechr_lamprey_trial_agrees_with_fishmechr_in_the_heading_frame():
-    from anguilla import paper
+    from anguilla.common import published
 
-    trial = paper.lamprey_trial()
+    trial = published.lamprey_trial()
     assert trial.t.size == 78 and trial.x.shape == (78, 20) and not np.isnan(trial.x).any()
-    ref = paper.literature("fishmechr-lamprey-reference.json")["by_id"]
+    ref = published.literature("fishmechr-lamprey-reference.json")["by_id"]
     k = kinematics.analyse(trial.t, trial.x, trial.y, weights=trial.width, posterior_from=0.2)
     L_ = k.body_length
     assert L_ == pytest.approx(ref["body_length"]["value"], rel=0.01)

@@ -1,8 +1,9 @@
-"""anguilla.linearised (Sect. 3.4): the beam with rotary inertia (54) against the simulator."""
+"""anguilla.rod.linearised (Sect. 3.4): the beam with rotary inertia (54) against the simulator."""
 import numpy as np
 import pytest
 
-from anguilla import linearised
+from anguilla.rod import linearised
+from anguilla.simulator import modes
 
 EI = 0.7e6 * np.pi * 0.01**4 / 4
 RHO_A = 1e3 * np.pi * 0.01**2
@@ -58,13 +59,13 @@ def test_simulator_converges_to_the_beam_with_rotary_inertia():
 
 
 def test_time_domain_run_has_the_linearised_frequency_and_damping():
-    m = linearised.measure_mode(2, n_links=20)
+    m = modes.measure_mode(2, n_links=20)
     w = linearised.chain_frequencies(2, n_links=20)[0][-1]
     assert m.frequency == pytest.approx(w, rel=1e-5)
     assert abs(m.decay_rate) < 1e-3
     # stiffness-proportional damping: sigma = delta omega_n^2 / (2 EI), frequency sqrt(w^2 - sigma^2)
     delta = 2e-6
-    d = linearised.measure_mode(2, n_links=20, damping=delta)
+    d = modes.measure_mode(2, n_links=20, damping=delta)
     sigma = delta * w**2 / (2 * EI)
     assert d.decay_rate == pytest.approx(sigma, rel=2e-3)
     assert d.frequency == pytest.approx(np.sqrt(w**2 - sigma**2), rel=1e-4)

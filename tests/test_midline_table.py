@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from anguilla import midline_table, paper
+from anguilla.common import midline_table, published
 
 
 def _write(tmp_path, text, name="m.csv"):
@@ -33,8 +33,8 @@ def test_untracked_frames_at_the_ends_are_trimmed_only_when_asked(tmp_path):
 
 
 def test_the_shipped_trial_reads_as_the_paper_module_gives_it():
-    t, x, y, dropped = midline_table.read(paper.LITERATURE_DIR / "fishmechr-lamprey-trial.csv")
-    trial = paper.lamprey_trial()
+    t, x, y, dropped = midline_table.read(published.LITERATURE_DIR / "fishmechr-lamprey-trial.csv")
+    trial = published.lamprey_trial()
     assert dropped == [0, 1] and x.shape == (78, 20)
     np.testing.assert_array_equal(t, trial.t)
     np.testing.assert_array_equal(x, trial.x)

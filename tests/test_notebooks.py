@@ -10,7 +10,7 @@ import nbformat
 import papermill
 import pytest
 
-from anguilla import catalogue, reproduce
+from anguilla.collection import catalogue, reproduce
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"

@@ -1,7 +1,7 @@
 """Stored outputs do not depend on round-off: nbval of every notebook on emulated other hardware.
 
 CPUs differ in SIMD width and fused multiply-adds, which change round-off. The notebooks' stored
-outputs must not: they print round-off-level quantities as bounds (anguilla.style.at_most). Here
+outputs must not: they print round-off-level quantities as bounds (anguilla.collection.style.at_most). Here
 every notebook is re-run by nbval with numba compiling for a generic x86-64 CPU
 (``NUMBA_CPU_NAME=generic``, its own cache directory) and numpy's AVX/AVX2/AVX-512 code paths
 switched off (``NPY_DISABLE_CPU_FEATURES``), and must still match its stored outputs.
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from anguilla import catalogue
+from anguilla.collection import catalogue
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -72,7 +72,7 @@ print(json.dumps(out))
 def test_recomputed_sweeps_with_residuals_compare_same_on_emulated_other_hardware(emulated):
     import json
 
-    from anguilla import cache, reproduce, sweep
+    from anguilla.collection import cache, reproduce, sweep
 
     wanted = {"taper-energetics": 3, "reactive-hydrodynamics": 1, "eel-kinematics": 1}
     result = subprocess.run([sys.executable, "-c", _RECOMPUTE, json.dumps(wanted)], cwd=ROOT, env=emulated,
@@ -121,7 +121,7 @@ for _notebook in catalogue.files():
 
 
 def test_reproduce_writes_nothing_into_the_repository(tmp_path):
-    from anguilla import reproduce
+    from anguilla.collection import reproduce
 
     before = _status()
     outcomes = reproduce.reproduce(["4.3.4"], output_dir=tmp_path, recompute=True, cell_timeout=600)

@@ -3,7 +3,8 @@ regression in the physics fails a test rather than only changing a picture."""
 import numpy as np
 import pytest
 
-from anguilla import experiments, taylor
+from anguilla.collection import experiments
+from anguilla.theory import taylor
 
 COARSE = dict(n_links=20, t_end=6.0)
 

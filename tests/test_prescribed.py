@@ -3,14 +3,13 @@ import numpy as np
 import pytest
 
 import anguilla
-from anguilla import prescribed, taylor
+from anguilla.theory import taylor
+from anguilla.shapes import profiles
 
 
 def test_prescribed_profiles_have_the_requested_amplitude():
-    from anguilla import prescribed
-
-    for shape in prescribed.SHAPES:
-        p = prescribed.Profile(shape, 0.03, 0.2)
+    for shape in profiles.SHAPES:
+        p = profiles.Profile(shape, 0.03, 0.2)
         z = np.linspace(0, 0.2, 40001)
         phi, kappa = p(z)
         assert abs(np.mean(phi[:-1])) < 1e-9  # zero mean over a period: no net rotation
@@ -20,7 +19,7 @@ def test_prescribed_profiles_have_the_requested_amplitude():
         dphi = np.gradient(phi, z)
         ok = np.abs(np.diff(kappa, prepend=kappa[0])) < 1e-9
         np.testing.assert_allclose(dphi[ok][5:-5], kappa[ok][5:-5], rtol=1e-4, atol=1e-3)
-    sine = prescribed.Profile("sine", 0.03, 0.2)
+    sine = profiles.Profile("sine", 0.03, 0.2)
     bl = taylor.b_over_lambda_from_amplitude(0.03, 0.2)
     assert sine(np.array([0.0]))[0][0] == pytest.approx(np.arctan(2 * np.pi * bl), rel=1e-12)
     assert sine.wavelength == pytest.approx(0.2 / taylor.arclength_ratio(bl), rel=1e-8)
@@ -51,6 +50,6 @@ def test_prescribed_shapes_carry_the_requested_wavelengths():
     # two waves on 80 links (kappa up to 70 /m, h = 2.5 mm)
     for res, w in ((one, 1.0), (two, 2.0)):
         assert res.kinematics().wavelength == pytest.approx(
-            prescribed.Profile("sine", 0.0125, 0.2 / w).wavelength, rel=4e-3)
+            profiles.Profile("sine", 0.0125, 0.2 / w).wavelength, rel=4e-3)
     with pytest.raises(ValueError, match=r"amplitude = 0.03 is out of range: allowed \[0.0, 0.025\)"):
         anguilla.simulate(prescribed_shape="sine", amplitude=0.03, wavelengths=2.0)

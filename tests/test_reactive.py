@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from anguilla import reactive
+from anguilla.fluids import reactive
 
 L = 0.2
 
@@ -117,8 +117,8 @@ def test_reactive_forces_on_a_simulated_midline():
 
 
 # --- the link model of the coupled dynamics --------------------------------------------------
-from anguilla import body as bodymod  # noqa: E402
-from anguilla import rod  # noqa: E402
+from anguilla.rod import body as bodymod  # noqa: E402
+from anguilla.rod import mechanics  # noqa: E402
 from helpers import rod_state  # noqa: E402
 
 
@@ -135,7 +135,7 @@ def test_links_feel_the_added_mass_sideways_and_none_along_the_axis():
         def push(x, y, vx, vy, ph, t, d=direction):
             return np.full(12, force * d[0] / body.length), np.full(12, force * d[1] / body.length)
 
-        ax, ay, aphi = rod.accelerations(body, phi, np.zeros(12), 0.0, 0.0, np.zeros(11), push, reactive=links)
+        ax, ay, aphi = mechanics.accelerations(body, phi, np.zeros(12), 0.0, 0.0, np.zeros(11), push, reactive=links)
         np.testing.assert_allclose([ax, ay], force / mass * direction, rtol=1e-12, atol=1e-15)
         np.testing.assert_allclose(aphi, 0.0, atol=1e-9)
 
@@ -147,7 +147,7 @@ def test_the_links_take_no_momentum_flux_at_the_head_for_any_head_mass():
     body = bodymod.make_body(n_links=8)
     rng = np.random.default_rng(7)
     phi, phid, vx1, vy1, _ = rod_state(8, rng)
-    vx, vy = rod.velocities(body.h, vx1, vy1, phi, phid)
+    vx, vy = mechanics.velocities(body.h, vx1, vy1, phi, phid)
     links = reactive.LinkModel.for_body(body)
     assert links.mass_per_length[0] > 0  # the paper's uniform rod: a blunt head
     fx, fy, _ = links.forces(phi, phid, vx, vy)
@@ -178,7 +178,7 @@ def test_link_forces_deliver_the_fluid_energy_and_the_wake_flux_exactly():
     body = bodymod.make_body(n_links=9, taper=0.5)
     links = reactive.LinkModel.for_body(body)
     phi, phid, vx1, vy1, _ = rod_state(9, rng)
-    vx, vy = rod.velocities(body.h, vx1, vy1, phi, phid)
+    vx, vy = mechanics.velocities(body.h, vx1, vy1, phi, phid)
     ax, ay, aphi = rng.normal(size=9), rng.normal(size=9), rng.normal(size=9) * 30
     c, s = np.cos(phi), np.sin(phi)
     fx, fy, torque = links.forces(phi, phid, vx, vy)
@@ -239,7 +239,7 @@ def _link_force_discrepancy(n_links):
     links = res.reactive
     sl = res.last_periods(1, margin=1)
     t, phi, phid = res.t[sl], res.phi[sl], res.phid[sl]
-    vx, vy = rod.velocities(res.body.h, res.vx1[sl], res.vy1[sl], phi, phid)
+    vx, vy = mechanics.velocities(res.body.h, res.vx1[sl], res.vy1[sl], phi, phid)
     mine = links.total_force(t, phi, phid, vx, vy)
     theirs = res.reactive_forces(periods=1).force
     inner = slice(2, -2)  # away from the one-sided differences at the window's ends

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from anguilla import catalogue
+from anguilla.collection import catalogue
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
@@ -117,7 +117,7 @@ def test_every_notebook_row_gives_both_measured_times():
         assert None not in rows[nb.file], (f"{nb.file}: the last two cells of its README row must be its "
                                            "reproduce and nbval times, e.g. '95 s' or '2.5 min'")
         assert rows[nb.file] == (seconds(nb.reproduce_time), seconds(nb.test_time)), \
-            f"{nb.file}: README and anguilla.catalogue give different times"
+            f"{nb.file}: README and anguilla.collection.catalogue give different times"
 
 
 def _stale(stated, measured, floor):

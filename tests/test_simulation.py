@@ -5,8 +5,10 @@ import numpy as np
 import pytest
 
 import anguilla
-from anguilla import activation, body as bodymod, taylor
-from anguilla.simulation import AccuracyWarning
+from anguilla.shapes import curvature
+from anguilla.rod import body as bodymod
+from anguilla.theory import taylor
+from anguilla.simulator.simulation import AccuracyWarning
 
 
 @pytest.fixture(scope="module")
@@ -106,7 +108,7 @@ def test_divergence_raises_simulation_error_with_partial_result():
 
 
 def test_periodic_rod_reproduces_the_cnoidal_wave_at_second_order():
-    from anguilla import cnoidal, elliptic
+    from anguilla.theory import cnoidal, elliptic
 
     k, l, c = 0.5, 0.2, 0.2
     alpha = 4 * elliptic.ellipk(k) / l  # one wave per rod length, eq. (22)
@@ -158,7 +160,7 @@ def test_shapes_in_lab_and_mass_centre_frames():
 
 def test_two_wavelengths_per_body_length():
     body = bodymod.make_body()
-    act2 = activation.sine_activation(0.012, body, wavelengths=2.0)
+    act2 = curvature.sine_activation(0.012, body, wavelengths=2.0)
     s = np.linspace(0, 0.1, 11)
     np.testing.assert_allclose(act2(s, 0.0), act2(s + 0.1, 0.0), atol=1e-9)  # period l/2
     assert act2.wave_speed == pytest.approx(2.0 * 0.1)  # u = f l / w
@@ -266,12 +268,12 @@ def test_a_crumpling_rod_is_refused_unless_asked_for():
 
 
 def test_an_extrapolation_that_gives_up_is_refused_with_its_result(monkeypatch):
-    from anguilla import stepper
+    from anguilla.simulator import routes
 
     # make the error control give up at once: no halving allowed, and any estimate too large
-    monkeypatch.setattr(stepper, "MAX_REFINEMENTS", 0)
-    monkeypatch.setattr(stepper, "REFINE_THRESHOLD", 1e-12)
-    monkeypatch.setattr(stepper, "NEGLIGIBLE_ESTIMATE", 1e-13)
+    monkeypatch.setattr(routes, "MAX_REFINEMENTS", 0)
+    monkeypatch.setattr(routes, "REFINE_THRESHOLD", 1e-12)
+    monkeypatch.setattr(routes, "NEGLIGIBLE_ESTIMATE", 1e-13)
     with pytest.raises(anguilla.SimulationError, match=r"halved 0 times .* the result is in \.result") as e:
         anguilla.simulate(n_links=10, t_end=1.0)
     assert e.value.result is not None and e.value.result.complete and np.isfinite(e.value.result.mas)
@@ -292,7 +294,7 @@ def test_slow_swimmers_run_and_the_added_mass_coefficient_is_always_checked():
     # and refused where it would be ignored: the resistive model has no added mass
     with pytest.raises(ValueError, match=r"added_mass_coefficient = 2\.0 applies to the reactive models"):
         anguilla.simulate(added_mass_coefficient=2.0, t_end=0.1)
-    from anguilla import experiments
+    from anguilla.collection import experiments
 
     with pytest.raises(ValueError, match=r"added_mass_coefficient = 5\.0 applies to the reactive models"):
         experiments.midline_swimmer_point(added_mass_coefficient=5.0, n_links=10, t_end=1.0)
@@ -318,13 +320,13 @@ def test_shapes_take_a_flat_array_of_times():
 def test_the_sine_activations_arguments_are_refused_with_an_activation_object(given, named):
     # an activation object brings its own drive: simulate(activation=WilliamsMuscles(...), frequency=3.0)
     # ran at the drive's 2 Hz without a word
-    from anguilla import muscle_drive as md
+    from anguilla.drives import muscles as md
 
-    for obj in (md.WilliamsMuscles(md.BurstDrive()), anguilla.activation.SineCurvature(0.025, 0.2)):
+    for obj in (md.WilliamsMuscles(md.BurstDrive()), anguilla.shapes.curvature.SineCurvature(0.025, 0.2)):
         with pytest.raises(ValueError, match=named + r" would be ignored with activation = \w+\(\.\.\.\)"):
             anguilla.simulate(activation=obj, n_links=10, t_end=0.1, **given)
     # the object's own frequency, given again, is no conflict
-    obj = anguilla.activation.SineCurvature(0.025, 0.2, frequency=3.0)
+    obj = anguilla.shapes.curvature.SineCurvature(0.025, 0.2, frequency=3.0)
     assert anguilla.simulate(activation=obj, frequency=3.0, n_links=10, t_end=0.5).complete
 
 

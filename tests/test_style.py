@@ -4,7 +4,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from anguilla import style  # noqa: E402
+from anguilla.collection import style  # noqa: E402
 
 
 def _figure():

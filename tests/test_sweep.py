@@ -1,11 +1,11 @@
-"""anguilla.sweep and anguilla.cache: grids, failures, executors, progress, cache states."""
+"""anguilla.collection.sweep and anguilla.cache: grids, failures, executors, progress, cache states."""
 import concurrent.futures
 import json
 import math
 
 import pytest
 
-from anguilla import cache, sweep
+from anguilla.collection import cache, sweep
 
 
 def point(x, y=1.0):
@@ -133,7 +133,7 @@ def test_committed_figures_are_written_only_by_the_maintainer(tmp_path, monkeypa
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from anguilla import style
+    from anguilla.collection import style
 
     monkeypatch.setattr(style, "COMMITTED_FIGURES", tmp_path / "figures")
     monkeypatch.setattr(style, "BUILD_FIGURES", tmp_path / "build")
@@ -147,7 +147,7 @@ def test_committed_figures_are_written_only_by_the_maintainer(tmp_path, monkeypa
 
 
 def test_reproduction_comparison_with_a_tolerance(tmp_path):
-    from anguilla import reproduce
+    from anguilla.collection import reproduce
 
     new, old = tmp_path / "new", tmp_path / "old"
     for d in (new, old):
@@ -177,7 +177,7 @@ def _rewrite(path, change):
 
 
 def test_residuals_are_compared_against_their_scale_and_physical_fields_stay_tight(tmp_path):
-    from anguilla import reproduce
+    from anguilla.collection import reproduce
 
     new, old = tmp_path / "new", tmp_path / "old"
     for d in (new, old):
@@ -296,7 +296,7 @@ def test_progress_bars_only_for_people(monkeypatch):
 
 
 def test_a_declared_floor_compares_a_near_zero_physical_field_against_it():
-    from anguilla import reproduce
+    from anguilla.collection import reproduce
 
     old = [{"x": 1.0, "mas": 6e-9, "speed": 6e-9, "error": None}]
     new = [{"x": 1.0, "mas": 6e-9 * (1 + 2e-8), "speed": 6e-9 * (1 + 2e-8), "error": None}]

@@ -1,11 +1,11 @@
-"""Tests of anguilla.taylor (Sect. 2.2) against exact results and independent quadrature."""
+"""Tests of anguilla.theory.taylor (Sect. 2.2) against exact results and independent quadrature."""
 import math
 
 import numpy as np
 import pytest
 from scipy import integrate, optimize
 
-from anguilla import taylor
+from anguilla.theory import taylor
 
 RHO, MU = 1000.0, 1.0e-3  # water, SI
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from anguilla import units
+from anguilla.common import units
 
 
 def test_conversions_are_exact_inverses_and_have_the_right_size():

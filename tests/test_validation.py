@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from anguilla import validation as v
+from anguilla.common import validation as v
 
 
 def test_real_accepts_numbers_and_rejects_the_rest():
@@ -39,7 +39,7 @@ def test_real_array_names_the_first_bad_element():
 
 
 def test_sequence_and_known_parameters():
-    from anguilla import validation
+    from anguilla.common import validation
 
     assert validation.sequence("xs", (1, 2)) == [1, 2]
     with pytest.raises(ValueError, match=r"P_values = 3000 must be a list"):

@@ -1,0 +1,136 @@
+"""Numbers typed in from the paper, with provenance: the files of ``data/paper/``.
+
+Each file records the figure or page it comes from (see ``data/README.md``). Notebooks set
+these beside the computed results in their "compared with the paper" cells. Other published
+data (``data/literature/``, notebooks 5.x) are read by :func:`literature`, which checks that
+every number names its source, where in it, its units and whether it is a model input or a
+comparison.
+"""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from dataclasses import dataclass
+
+import numpy as np
+
+from anguilla import _paths
+from anguilla.common import midline_table
+
+DATA_DIR = _paths.DATA / "paper"
+LITERATURE_DIR = DATA_DIR.parent / "literature"
+#: what every entry of a data/literature file must say
+LITERATURE_FIELDS = ("id", "quantity", "value", "units", "use", "source", "where")
+
+
+def path(name):
+    """Path of ``data/paper/name``; a clear error if it is missing."""
+    p = DATA_DIR / name
+    if not p.is_file():
+        available = ", ".join(sorted(f.name for f in DATA_DIR.glob("*"))) if DATA_DIR.is_dir() else "none"
+        raise FileNotFoundError(f"data/paper/{name} not found (available: {available})")
+    return p
+
+
+def load(name):
+    """Load ``data/paper/name``: JSON as a dict, CSV (``#`` comment lines allowed) as a list of dicts."""
+    p = path(name)
+    if p.suffix == ".json":
+        return json.loads(p.read_text())
+    if p.suffix == ".csv":
+        lines = [line for line in p.read_text().splitlines() if line and not line.startswith("#")]
+        return list(csv.DictReader(lines))
+    raise ValueError(f"name = {name!r}: unsupported file type {p.suffix!r} (use .json or .csv)")
+
+
+def literature(name):
+    """Load ``data/literature/name`` (JSON): ``sources`` (citation, DOI) and ``values``.
+
+    Returns the dict with ``values`` also indexed by id under ``by_id``. A clear error names any
+    entry without one of :data:`LITERATURE_FIELDS` or whose source is not in ``sources``.
+    """
+    p = LITERATURE_DIR / name
+    if not p.is_file():
+        available = ", ".join(sorted(f.name for f in LITERATURE_DIR.glob("*"))) if LITERATURE_DIR.is_dir() else "none"
+        raise FileNotFoundError(f"data/literature/{name} not found (available: {available})")
+    data = json.loads(p.read_text())
+    for key, source in data["sources"].items():
+        if not source.get("citation") or not source.get("doi"):
+            raise ValueError(f"data/literature/{name}: source {key!r} needs a citation and a DOI")
+    for entry in data["values"]:
+        missing = [f for f in LITERATURE_FIELDS if f not in entry]
+        if missing:
+            raise ValueError(f"data/literature/{name}: entry {entry.get('id')!r} lacks {missing}")
+        if entry["source"] not in data["sources"]:
+            raise ValueError(f"data/literature/{name}: entry {entry['id']!r} cites unknown source {entry['source']!r}")
+    data["by_id"] = {entry["id"]: entry for entry in data["values"]}
+    return data
+
+
+@dataclass(frozen=True)
+class MidlineTrial:
+    """A digitised swimming trial (SI units): ``t`` (n_frames,) s, ``x`` and ``y`` (n_frames,
+    n_points) m, head first, NaN where a point was not tracked; ``width`` (n_points,) the body's
+    width at each point as a fraction of the body length (mass-centre weights); ``source`` its
+    citation and licence."""
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    width: np.ndarray
+    source: str
+
+
+#: the lamprey trial's citation (the package and the chapter that describes its method)
+FISHMECHR_CITATION = ("Tytell, E. D. & Hawkins, O. H., fishmechr 1.0.3, R package (github.com/tytell/fishmechr, "
+                      "commit 6655ac9), dataset 'lampreydata', licence CC BY 4.0; method: Hawkins, O. H., Di Santo, "
+                      "V. & Tytell, E. D. (2025), Biomechanics and energetics of swimming, in Integrative Fish "
+                      "Biomechanics, Fish Physiology, Academic Press, doi:10.1016/bs.fp.2025.06.003")
+
+
+def _literature_table(name):
+    """A ``data/literature`` CSV (``#`` comment lines allowed) as a dict of float columns (NaN where empty)."""
+    p = LITERATURE_DIR / name
+    if not p.is_file():
+        raise FileNotFoundError(f"data/literature/{name} not found")
+    rows = list(csv.DictReader(line for line in p.read_text().splitlines() if not line.startswith("#")))
+    return {key: np.array([float(r[key]) if r[key] else np.nan for r in rows]) for key in rows[0]}
+
+
+#: the width profiles' citation (fishmechr's dataset 'fishwidth', digitised by E. D. Tytell)
+FISHMECHR_WIDTH_CITATION = ("Tytell, E. D. & Hawkins, O. H., fishmechr 1.0.3, R package (github.com/tytell/fishmechr, "
+                            "commit 6655ac9), dataset 'fishwidth' (R/data.R: 'Body width (diameter) as a function of "
+                            "fractional arc length'), licence CC BY 4.0")
+
+
+def body_widths():
+    """Published body-width profiles: fishmechr's ``fishwidth`` (``data/literature/fishmechr-body-widths.csv``).
+
+    Returns a dict: ``s`` (fractions of the body length, 20 points head to tail) and the full
+    width (diameter) as a fraction of the body length of an American eel (``"eel"``, *Anguilla
+    rostrata*) and a sea lamprey (``"ammocoete"``, *Petromyzon marinus*; fishmechr's column
+    ``ammowidth``, a larva's), with ``"source"`` its citation. The source gives them for
+    estimating a mass centre, where their scale cancels; it gives no height, depth, median-fin
+    profile or mass.
+    """
+    widths = _literature_table("fishmechr-body-widths.csv")
+    return {"s": widths["s"], "eel": widths["eel_width"], "ammocoete": widths["ammocoete_width"],
+            "source": FISHMECHR_WIDTH_CITATION}
+
+
+def lamprey_trial(trim=True):
+    """The sea lamprey trial that ships with fishmechr (``data/literature/fishmechr-lamprey-trial.csv``).
+
+    20 points from head to tail, 50 frames per second, a 15.5 cm animal swimming steadily; the
+    width profile is fishmechr's ammocoete (``fishmechr-body-widths.csv``), as its vignette uses.
+    ``trim`` leaves out the first two frames, in which no point was tracked (78 frames remain).
+    Returns a :class:`MidlineTrial` (SI).
+    """
+    # the shared reader of long-format midline tables (kinematics.read_midline_csv uses it too)
+    t, x, y, _ = midline_table.read(LITERATURE_DIR / "fishmechr-lamprey-trial.csv", trim=trim)
+    points = np.arange(x.shape[1])
+    widths = body_widths()
+    # the width table is given at 20 equally spaced fractions of the length, as the trial's points are
+    width = np.interp(np.linspace(0.0, 1.0, points.size), widths["s"], widths["ammocoete"])
+    return MidlineTrial(t=t, x=x, y=y, width=width, source=FISHMECHR_CITATION)
