@@ -41,7 +41,18 @@ def _parser():
     )
     parser.add_argument("--version", action="version", version=f"anguilla {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    _add_reproduce(sub)
+    _add_test(sub)
+    sub.add_parser("list", help="list the notebooks with their paper sections and figures")
+    _add_simulate(sub)
+    _add_bench(sub)
+    _add_kinematics(sub)
+    _add_refresh(sub)
+    return parser
 
+
+def _add_reproduce(sub):
+    """The ``reproduce`` command's options."""
     rep = sub.add_parser(
         "reproduce",
         help="execute notebooks with papermill (all by default) into build/reproduce",
@@ -62,6 +73,9 @@ def _parser():
     rep.add_argument("--no-venv", action="store_true",
                      help="use the current Python environment instead of the checkout's .venv")
 
+
+def _add_test(sub):
+    """The ``test`` command's options."""
     test = sub.add_parser(
         "test",
         help="run every test (unit tests and nbval regression of the notebooks)",
@@ -71,8 +85,9 @@ def _parser():
     test.add_argument("--no-venv", action="store_true",
                       help="use the current Python environment instead of the checkout's .venv")
 
-    sub.add_parser("list", help="list the notebooks with their paper sections and figures")
 
+def _add_simulate(sub):
+    """The ``simulate`` command's options."""
     sim = sub.add_parser(
         "simulate",
         help="simulate the actuated rod (anguilla.simulate) and print a summary",
@@ -142,6 +157,9 @@ def _parser():
     sim.add_argument("--no-venv", action="store_true",
                      help="use the current Python environment instead of the checkout's .venv")
 
+
+def _add_bench(sub):
+    """The ``bench`` command's options."""
     ben = sub.add_parser("bench", help="time the simulator against a baseline and print a table",
                          description="Benchmark of the rod simulator (see anguilla.collection.bench).")
     ben.add_argument("--quick", action="store_true", help="N = 20, 40, 80 only, 1 repeat")
@@ -156,6 +174,9 @@ def _parser():
     ben.add_argument("--no-venv", action="store_true",
                      help="use the current Python environment instead of the checkout's .venv")
 
+
+def _add_kinematics(sub):
+    """The ``kinematics`` command's options."""
     kin = sub.add_parser(
         "kinematics", help="kinematics of a digitised midline (CSV: t, point, x, y), per tail-beat cycle",
         description="Analyse a digitised swimming midline as experimental papers do (anguilla.analysis.kinematics."
@@ -176,6 +197,9 @@ def _parser():
     kin.add_argument("--posterior-from", type=float, default=0.5, metavar="FRACTION",
                      help="where the posterior body begins for the per-cycle wavelength (default 0.5)")
 
+
+def _add_refresh(sub):
+    """The ``refresh`` command's options."""
     ref = sub.add_parser(
         "refresh",
         help="(maintainers) re-execute notebooks in place, updating stored outputs and figures",
@@ -187,7 +211,6 @@ def _parser():
     ref.add_argument("--cell-timeout", type=float, default=600.0, metavar="SECONDS")
     ref.add_argument("--no-venv", action="store_true",
                      help="use the current Python environment instead of the checkout's .venv")
-    return parser
 
 
 def _whole_seconds(args):

@@ -199,3 +199,28 @@ def test_every_module_has_its_test_file():
     stems = {m.rpartition(".")[2] for m in MODULES if m.count(".") != 1 or m in TOP}
     missing = [s for s in stems if not (tests / TESTED_IN.get(s, f"test_{s}.py")).is_file()]
     assert not missing, f"library modules without tests/test_<module>.py: {missing}"
+
+
+def test_no_function_outside_the_kernels_is_longer_than_120_lines():
+    # code lines, from the end of the docstring to the last line (a docstring documents, it does not branch)
+    long = []
+    for name, path in MODULES.items():
+        if path.name == "_kernels.py":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                first = node.body[0]
+                has_doc = isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) \
+                    and isinstance(first.value.value, str)
+                start = first.end_lineno + 1 if has_doc else node.lineno
+                if node.end_lineno - start + 1 > 120:
+                    long.append(f"{name}.{node.name} ({node.end_lineno - start + 1} lines)")
+    assert not long, f"functions over 120 lines: {long}"
+
+
+def test_the_step_and_the_prescribed_route_take_records():
+    # the compiled kernels' arguments come grouped in records (namedtuples), as the main loop's do
+    tree = ast.parse((PACKAGE / "rod" / "_kernels.py").read_text())
+    counts = {n.name: len(n.args.args) for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for name in ("run", "_sbdf_step", "run_prescribed", "_prescribed_accel"):
+        assert counts[name] <= 12, (name, counts[name])

@@ -399,6 +399,98 @@ def _direction(displacement, x, y):
     return axis / np.linalg.norm(axis)
 
 
+def _estimate_frequency(t, x, y, w):
+    """The tail beat's frequency (Hz) from the tail's lateral motion, refused or warned on short records."""
+    e = _direction(np.array([x[-1] @ w - x[0] @ w, y[-1] @ w - y[0] @ w]), x, y)
+    tail_lateral = (x[:, -1] - x @ w) * -e[1] + (y[:, -1] - y @ w) * e[0]
+    frequency = _dominant_frequency(t, tail_lateral)
+    spanned = (t[-1] - t[0]) * frequency
+    if spanned < MIN_PERIODS_FOR_FREQUENCY:
+        raise ValueError(f"the record spans {spanned:.2g} periods of its estimated frequency "
+                         f"{frequency:.4g} Hz: at least {MIN_PERIODS_FOR_FREQUENCY:g} are needed to "
+                         "estimate it (errors of tens of per cent below; see "
+                         "kinematics.MIN_PERIODS_FOR_FREQUENCY); pass frequency= if it is known")
+    if spanned < WARN_PERIODS_FOR_FREQUENCY:
+        warnings.warn(f"the frequency {frequency:.4g} Hz is estimated from {spanned:.2g} periods: with "
+                      "harmonics and noise its error can reach a few per cent (measured 2-5 % at 1.5-2 "
+                      "periods), and the wave speed, slip, stride and Strouhal number carry it; pass "
+                      "frequency= if it is known", KinematicsWarning, stacklevel=3)
+    return frequency
+
+
+def _swimming_frame(frame, t, x, y, w, sl, X, frequency, dt):
+    """The swimming frame over the window ``sl``: origin and axis at each sample, speed U (m/s) and the
+    distance the mass centre moved (m)."""
+    tw = t[sl]
+    duration = tw[-1] - tw[0]
+    if frame == "uniform":
+        D = X[-1] - X[0]
+        e = _direction(D, x[sl], y[sl])
+        axis = np.tile(e, (tw.size, 1))
+        origin = X[0] + np.outer(tw - tw[0], D / duration)   # the uniform mean motion
+        U = float(np.linalg.norm(D) / duration)
+        moved = float(np.linalg.norm(D))
+    else:
+        origin, axis = _heading_frame(t, x, y, w, 1.0 / (frequency * dt))
+        origin, axis = origin[sl], axis[sl]
+        # speed along the slow path: the mass centre's steps projected on the heading (for a
+        # straight swimmer this is |X(t1) - X(t0)| / (t1 - t0), as in the uniform frame)
+        steps = np.diff(X, axis=0)
+        mid_axis = 0.5 * (axis[1:] + axis[:-1])
+        U = float(np.sum(steps * mid_axis) / duration)
+        moved = float(np.linalg.norm(X[-1] - X[0]))
+    return origin, axis, U, moved
+
+
+def _body_wave(lateral, position, envelope, length_mean):
+    """The body wave from the lateral displacements: analytic signal z, neighbouring points' products,
+    the phase along the body, the wavenumber k (1/m) and the waves along the body."""
+    # body wave: analytic signal in time of each point's lateral displacement (the last sample
+    # repeats the first period's phase, so it is left out of the transform)
+    z = signal.hilbert(lateral[:-1] - lateral[:-1].mean(axis=0), axis=0)
+    pair = np.mean(z[:, 1:] * np.conj(z[:, :-1]), axis=0)
+    dphi = np.angle(pair)
+    phase = np.concatenate([[0.0], np.cumsum(dphi)])
+    dxi = np.diff(position)
+    weight = np.abs(pair)
+    if not np.max(envelope) > 1e-12 * length_mean:
+        # no lateral motion at all (round-off aside): no wave to measure (the division below gave
+        # numpy's warnings)
+        warnings.warn("the midline has no lateral motion: wavelength, wave speed and slip are NaN",
+                      KinematicsWarning, stacklevel=3)
+        weight = np.ones_like(weight)
+        dphi = np.zeros_like(dphi)
+    k = float(np.sum(weight * -dphi) / np.sum(weight * dxi))
+    # the wave must travel from the first point to the last (head to tail): the phase of the lateral
+    # motion falls along the points. A wave from the last point to the first means tail-to-head
+    # order (or a swimmer backing up, which this analysis does not describe)
+    waves = float(np.sum(weight * -dphi) / np.sum(weight) * (len(dphi)) / (2 * np.pi))
+    return z, pair, phase, k, waves
+
+
+def _yaw(xw, yw, w, segment_weights, frame, tw, psi):
+    """The segments' directions (unwrapped) and their weighted mean, the yaw angle about the frame (rad)."""
+    duration = tw[-1] - tw[0]
+    # yaw: weighted mean direction of the segments, unwrapped
+    seg = np.arctan2(np.diff(yw, axis=1), np.diff(xw, axis=1))
+    seg = np.unwrap(seg, axis=0)
+    if segment_weights is None:
+        seg_w = 0.5 * (w[1:] + w[:-1])
+    else:
+        seg_w = validation.real_array("segment_weights", segment_weights, 0.0)
+        if seg_w.shape != (xw.shape[1] - 1,) or seg_w.sum() <= 0:
+            raise ValueError(f"segment_weights must be {xw.shape[1] - 1} non-negative numbers, not all zero")
+    theta = seg @ (seg_w / seg_w.sum())
+    if frame == "uniform":
+        # a steady turn is the net change over whole periods (a least-squares line would also take
+        # out part of the oscillation itself)
+        theta = theta - (theta[-1] - theta[0]) * (tw - tw[0]) / duration
+    else:
+        # relative to the slow heading (the segments point tailward, the heading headward)
+        theta = np.unwrap(np.angle(np.exp(1j * (theta - psi - np.pi))))
+    return seg, theta
+
+
 def analyse(t, x, y, *, frequency=None, periods=None, weights=None, segment_weights=None, frame="heading",
             posterior_from=0.5):
     """Kinematics of a sampled midline (see the module docstring for the methods).
@@ -438,20 +530,7 @@ def analyse(t, x, y, *, frequency=None, periods=None, weights=None, segment_weig
     t, x, y, w = _midline_arrays(t, x, y, weights)
     dt = t[1] - t[0]
     if frequency is None:
-        e = _direction(np.array([x[-1] @ w - x[0] @ w, y[-1] @ w - y[0] @ w]), x, y)
-        tail_lateral = (x[:, -1] - x @ w) * -e[1] + (y[:, -1] - y @ w) * e[0]
-        frequency = _dominant_frequency(t, tail_lateral)
-        spanned = (t[-1] - t[0]) * frequency
-        if spanned < MIN_PERIODS_FOR_FREQUENCY:
-            raise ValueError(f"the record spans {spanned:.2g} periods of its estimated frequency "
-                             f"{frequency:.4g} Hz: at least {MIN_PERIODS_FOR_FREQUENCY:g} are needed to "
-                             "estimate it (errors of tens of per cent below; see "
-                             "kinematics.MIN_PERIODS_FOR_FREQUENCY); pass frequency= if it is known")
-        if spanned < WARN_PERIODS_FOR_FREQUENCY:
-            warnings.warn(f"the frequency {frequency:.4g} Hz is estimated from {spanned:.2g} periods: with "
-                          "harmonics and noise its error can reach a few per cent (measured 2-5 % at 1.5-2 "
-                          "periods), and the wave speed, slip, stride and Strouhal number carry it; pass "
-                          "frequency= if it is known", KinematicsWarning, stacklevel=2)
+        frequency = _estimate_frequency(t, x, y, w)
     frequency = validation.real("frequency", frequency, 0.0, low_open=True)
     samples = 1.0 / (frequency * dt)
     if samples < MIN_SAMPLES_PER_PERIOD:
@@ -472,24 +551,8 @@ def analyse(t, x, y, *, frequency=None, periods=None, weights=None, segment_weig
     sl = slice(t.size - n - 1, t.size)
     tw, xw, yw = t[sl], x[sl], y[sl]
     X = np.stack([xw @ w, yw @ w], -1)
-    duration = tw[-1] - tw[0]
     length_mean = float(np.mean(np.sum(np.hypot(np.diff(xw, axis=1), np.diff(yw, axis=1)), axis=1)))
-    if frame == "uniform":
-        D = X[-1] - X[0]
-        e = _direction(D, xw, yw)
-        axis = np.tile(e, (tw.size, 1))
-        origin = X[0] + np.outer(tw - tw[0], D / duration)   # the uniform mean motion
-        U = float(np.linalg.norm(D) / duration)
-        moved = float(np.linalg.norm(D))
-    else:
-        origin, axis = _heading_frame(t, x, y, w, 1.0 / (frequency * dt))
-        origin, axis = origin[sl], axis[sl]
-        # speed along the slow path: the mass centre's steps projected on the heading (for a
-        # straight swimmer this is |X(t1) - X(t0)| / (t1 - t0), as in the uniform frame)
-        steps = np.diff(X, axis=0)
-        mid_axis = 0.5 * (axis[1:] + axis[:-1])
-        U = float(np.sum(steps * mid_axis) / duration)
-        moved = float(np.linalg.norm(X[-1] - X[0]))
+    origin, axis, U, moved = _swimming_frame(frame, t, x, y, w, sl, X, frequency, dt)
     normal = np.stack([-axis[:, 1], axis[:, 0]], -1)
     mean_axis = axis.mean(axis=0)
     e = mean_axis / np.linalg.norm(mean_axis)
@@ -500,26 +563,7 @@ def analyse(t, x, y, *, frequency=None, periods=None, weights=None, segment_weig
     envelope = 0.5 * np.ptp(lateral, axis=0)
     position = np.mean(along, axis=0)
     position = position[0] - position                   # from the head, positive toward the tail
-    # body wave: analytic signal in time of each point's lateral displacement (the last sample
-    # repeats the first period's phase, so it is left out of the transform)
-    z = signal.hilbert(lateral[:-1] - lateral[:-1].mean(axis=0), axis=0)
-    pair = np.mean(z[:, 1:] * np.conj(z[:, :-1]), axis=0)
-    dphi = np.angle(pair)
-    phase = np.concatenate([[0.0], np.cumsum(dphi)])
-    dxi = np.diff(position)
-    weight = np.abs(pair)
-    if not np.max(envelope) > 1e-12 * length_mean:
-        # no lateral motion at all (round-off aside): no wave to measure (the division below gave
-        # numpy's warnings)
-        warnings.warn("the midline has no lateral motion: wavelength, wave speed and slip are NaN",
-                      KinematicsWarning, stacklevel=2)
-        weight = np.ones_like(weight)
-        dphi = np.zeros_like(dphi)
-    k = float(np.sum(weight * -dphi) / np.sum(weight * dxi))
-    # the wave must travel from the first point to the last (head to tail): the phase of the lateral
-    # motion falls along the points. A wave from the last point to the first means tail-to-head
-    # order (or a swimmer backing up, which this analysis does not describe)
-    waves = float(np.sum(weight * -dphi) / np.sum(weight) * (len(dphi)) / (2 * np.pi))
+    z, pair, phase, k, waves = _body_wave(lateral, position, envelope, length_mean)
     if waves < -MIN_WAVES_ALONG_BODY:
         raise ValueError(f"the body wave travels from the last point to the first ({-waves:.2g} waves "
                          "along the body): give the points head first (column 0 the head), e.g. "
@@ -537,23 +581,7 @@ def analyse(t, x, y, *, frequency=None, periods=None, weights=None, segment_weig
         k = float("nan")
     wavelength = 2 * np.pi / k if k != 0 else float("inf")
     V = frequency * wavelength
-    # yaw: weighted mean direction of the segments, unwrapped
-    seg = np.arctan2(np.diff(yw, axis=1), np.diff(xw, axis=1))
-    seg = np.unwrap(seg, axis=0)
-    if segment_weights is None:
-        seg_w = 0.5 * (w[1:] + w[:-1])
-    else:
-        seg_w = validation.real_array("segment_weights", segment_weights, 0.0)
-        if seg_w.shape != (x.shape[1] - 1,) or seg_w.sum() <= 0:
-            raise ValueError(f"segment_weights must be {x.shape[1] - 1} non-negative numbers, not all zero")
-    theta = seg @ (seg_w / seg_w.sum())
-    if frame == "uniform":
-        # a steady turn is the net change over whole periods (a least-squares line would also take
-        # out part of the oscillation itself)
-        theta = theta - (theta[-1] - theta[0]) * (tw - tw[0]) / duration
-    else:
-        # relative to the slow heading (the segments point tailward, the heading headward)
-        theta = np.unwrap(np.angle(np.exp(1j * (theta - psi - np.pi))))
+    seg, theta = _yaw(xw, yw, w, segment_weights, frame, tw, psi)
     rel = X - origin
     holding = moved <= STATION_HOLDING * length_mean
     if holding:

@@ -36,7 +36,6 @@ from numba import njit, types
 from anguilla.common import validation
 from anguilla.rod import _kernels
 from anguilla.rod._kernels import reactive_forces
-from anguilla.theory.taylor import TANGENTIAL_COEFFICIENT
 
 __all__ = ["SIGNATURE", "Forcing", "TaylorDragForcing", "ReactiveForcing", "UniformCurrent", "NoForcing"]
 
@@ -74,29 +73,11 @@ class NoForcing(Forcing):
         return np.zeros(0)
 
 
-@njit(cache=True)
-def _drag(vx, vy, sin_phi, cos_phi, h, radius, rho_f, mu, cn, ux, uy, fx, fy):
-    """Taylor's drag (9)-(11) on each link of velocity v in water moving at (ux, uy): adds h W."""
-    for i in range(sin_phi.shape[0]):
-        c = cos_phi[i]
-        s = sin_phi[i]
-        rx = vx[i] - ux
-        ry = vy[i] - uy
-        vn = -s * rx + c * ry
-        vt = c * rx + s * ry
-        a = radius[i]
-        avn = abs(vn)
-        fn = rho_f * a * cn * avn * vn + np.sqrt(8.0 * rho_f * a * mu * avn) * vn
-        ft = TANGENTIAL_COEFFICIENT * np.sqrt(2.0 * rho_f * a * mu * avn) * vt
-        fx[i] += h * (fn * s - ft * c)
-        fy[i] += h * (-fn * c - ft * s)
-
-
 @njit(SIGNATURE, cache=True)
 def taylor_drag_kernel(t, x, y, vx, vy, sin_phi, cos_phi, phid, params, fx, fy, torque):
     """Taylor's drag in still water. params: [h, rho_f, mu, C_N, radius (N)]."""
-    _drag(vx, vy, sin_phi, cos_phi, params[0], params[4:], params[1], params[2], params[3], 0.0, 0.0,
-          fx, fy)
+    _kernels.taylor_drag(vx, vy, sin_phi, cos_phi, params[0], params[4:], params[1], params[2], params[3], 0.0, 0.0,
+                         fx, fy)
 
 
 class TaylorDragForcing(Forcing):
@@ -115,8 +96,8 @@ class TaylorDragForcing(Forcing):
 @njit(SIGNATURE, cache=True)
 def current_kernel(t, x, y, vx, vy, sin_phi, cos_phi, phid, params, fx, fy, torque):
     """Taylor's drag in water moving uniformly. params: [h, rho_f, mu, C_N, U_x, U_y, radius (N)]."""
-    _drag(vx, vy, sin_phi, cos_phi, params[0], params[6:], params[1], params[2], params[3], params[4],
-          params[5], fx, fy)
+    _kernels.taylor_drag(vx, vy, sin_phi, cos_phi, params[0], params[6:], params[1], params[2], params[3], params[4],
+                         params[5], fx, fy)
 
 
 class UniformCurrent(Forcing):

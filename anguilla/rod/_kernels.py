@@ -302,19 +302,26 @@ def node_velocities(h, vx1, vy1, sin_phi, cos_phi, phid, vx, vy):
 
 
 @njit(cache=True)
-def taylor_drag(vx, vy, sin_phi, cos_phi, radius, rho_f, mu, cn, wx, wy):
-    """Taylor's drag (9)-(11) per unit length at the midpoints; W = -F_N n - F_T t."""
+def taylor_drag(vx, vy, sin_phi, cos_phi, h, radius, rho_f, mu, cn, ux, uy, fx, fy):
+    """Taylor's drag (9)-(11) on each link of velocity (vx, vy) in water moving at (ux, uy): *adds* h W.
+
+    W = -F_N n - F_T t per unit length at the midpoints (m/s in, N out); the one compiled Taylor drag,
+    used by the forcings (anguilla.fluids.forcing: still water and a uniform current), the
+    prescribed-shape route and the scipy right-hand side of the bench.
+    """
     for i in range(sin_phi.shape[0]):
         c = cos_phi[i]
         s = sin_phi[i]
-        vn = -s * vx[i] + c * vy[i]
-        vt = c * vx[i] + s * vy[i]
+        rx = vx[i] - ux
+        ry = vy[i] - uy
+        vn = -s * rx + c * ry
+        vt = c * rx + s * ry
         a = radius[i]
         avn = abs(vn)
         fn = rho_f * a * cn * avn * vn + np.sqrt(8.0 * rho_f * a * mu * avn) * vn
         ft = TANGENTIAL_COEFFICIENT * np.sqrt(2.0 * rho_f * a * mu * avn) * vt
-        wx[i] = fn * s - ft * c
-        wy[i] = -fn * c - ft * s
+        fx[i] += h * (fn * s - ft * c)
+        fy[i] += h * (-fn * c - ft * s)
 
 
 #: The stepper's records (namedtuples of arrays and numbers: numba types them by field, so a
@@ -338,11 +345,24 @@ Scheme = namedtuple("Scheme", "t_stop step adaptive tol max_step min_step weight
 History = namedtuple("History", "t q v state n")
 #: The samples: the wanted times, and the times, q, v and actuation state written.
 Samples = namedtuple("Samples", "wanted t q v state")
+#: One SBDF step's inputs (see _sbdf_step): the geometry at the extrapolated state (sin and cos of the
+#: link angles, their rates), the history's reduced velocity (vx1, vy1, link rates) and angles, the joints'
+#: stiffness, damping and preferred curvature for this step, and the explicit forces and torques on the links.
+Extrapolated = namedtuple("Extrapolated", "sin cos phid")
+HistoryPart = namedtuple("HistoryPart", "vx vy phid phi")
+Joints = namedtuple("Joints", "EI delta kappa")
+LinkForces = namedtuple("LinkForces", "fx fy torque")
+#: The prescribed-shape route (run_prescribed): the rod's links (h, m; masses, kg; drag radii and
+#: midpoint arc lengths, m), Taylor's drag (on or off; rho_f, mu, C_N), the travelling shape (Phi,
+#: Phi', Phi'' on a grid of one period of arc length, m; its wave speed, m/s) and scratch arrays.
+PrescribedRod = namedtuple("PrescribedRod", "h mass radius s_nodes")
+Drag = namedtuple("Drag", "on rho_f mu cn")
+TravellingShape = namedtuple("TravellingShape", "g0 g1 g2 period_length wave_speed")
+PrescribedWork = namedtuple("PrescribedWork", "phi phid sn cs vx vy wx wy")
 
 
 @njit(cache=True)
-def _sbdf_step(rod, c, sin_s, cos_s, vphis, hx, hy, hphi_v, hphi_q, EI, delta, kappa, fx, fy, tq,
-               work, out):
+def _sbdf_step(rod, c, extrapolated, history, joints, forces, work, out):
     """One linear solve of the (S)BDF step for the new reduced velocities.
 
     Solves [M + c D + c^2 K, G*^T; G*, 0] [V'; mu] = [M V_hist - c K phi_hist + c (F* - M a_c*); 0]
@@ -352,9 +372,14 @@ def _sbdf_step(rod, c, sin_s, cos_s, vphis, hx, hy, hphi_v, hphi_q, EI, delta, k
     curvature (softened, or linearised with the actuation's response: see run). F* = (fx, fy, tq) are the explicit forces (N) and torques (N m) on the links, the sum
     of the forcings. With ``rod.added``, M holds each link's added mass (m_a h along the normal
     at the extrapolated angle, and the rotary m_a h^3 / 12). Writes the new angular rates into
-    ``out``; returns the new (V'_x1, V'_y1). ``work``: scratch arrays (see run).
+    ``out``; returns the new (V'_x1, V'_y1). ``work``: scratch arrays (see run). The inputs come as
+    the records :data:`Extrapolated`, :data:`HistoryPart`, :data:`Joints` and :data:`LinkForces`.
     """
     band, rhs, vx_nodes, vy_nodes, w_diag, w_off, rx, ry, zero = work
+    sin_s, cos_s, vphis = extrapolated
+    hx, hy, hphi_v, hphi_q = history
+    EI, delta, kappa = joints
+    fx, fy, tq = forces
     h = rod.h
     mass = rod.mass
     inertia = rod.inertia
@@ -624,8 +649,8 @@ def run(rod, forcings, actuation, scheme, history, samples, stats):
         else:
             for j in range(n - 1):
                 kap[j] = kappa[j]
-        nvx, nvy = _sbdf_step(rod, c, sin_s, cos_s, phid_s, hv[0], hv[1], hv[2:], hq[2:], EIs, deltas, kap,
-                              fx, fy, tq, work, nphid)
+        nvx, nvy = _sbdf_step(rod, c, Extrapolated(sin_s, cos_s, phid_s), HistoryPart(hv[0], hv[1], hv[2:], hq[2:]),
+                              Joints(EIs, deltas, kap), LinkForces(fx, fy, tq), work, nphid)
         nv[0] = nvx
         nv[1] = nvy
         nv[2:] = nphid
@@ -735,9 +760,15 @@ def run(rod, forcings, actuation, scheme, history, samples, stats):
 
 
 @njit(cache=True)
-def _prescribed_accel(t, Vx, Vy, h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2,
-                      period_length, wave_speed, phi, phid, sn, cs, vx, vy, wx, wy):
-    """Mass-centre acceleration (88)-(89) of the prescribed travelling shape at time t."""
+def _prescribed_accel(t, Vx, Vy, rod, drag, shape, work):
+    """Mass-centre acceleration (88)-(89) of the prescribed travelling shape at time t.
+
+    ``rod``, ``drag``, ``shape``, ``work``: the records :data:`PrescribedRod`, :data:`Drag`,
+    :data:`TravellingShape` and :data:`PrescribedWork`.
+    """
+    h, mass, radius, s_nodes = rod
+    g0, g1, g2, period_length, wave_speed = shape
+    phi, phid, sn, cs, vx, vy, wx, wy = work
     n = s_nodes.shape[0]
     dz = period_length / g0.shape[0]
     for i in range(n):
@@ -746,7 +777,7 @@ def _prescribed_accel(t, Vx, Vy, h, mass, radius, rho_f, mu, cn, fluid, s_nodes,
         phid[i] = -wave_speed * _hermite(g1, g2, dz, z)
         sn[i] = np.sin(phi[i])
         cs[i] = np.cos(phi[i])
-    if not fluid:
+    if not drag.on:
         return 0.0, 0.0
     node_velocities(h, 0.0, 0.0, sn, cs, phid, vx, vy)
     total = 0.0
@@ -759,32 +790,30 @@ def _prescribed_accel(t, Vx, Vy, h, mass, radius, rho_f, mu, cn, fluid, s_nodes,
     for i in range(n):  # absolute velocities: mass centre + relative
         vx[i] += Vx - mvx / total
         vy[i] += Vy - mvy / total
-    taylor_drag(vx, vy, sn, cs, radius, rho_f, mu, cn, wx, wy)
+    for i in range(n):
+        wx[i] = 0.0
+        wy[i] = 0.0
+    taylor_drag(vx, vy, sn, cs, h, radius, drag.rho_f, drag.mu, drag.cn, 0.0, 0.0, wx, wy)  # h W, N
     fx = 0.0
     fy = 0.0
     for i in range(n):
-        fx += h * wx[i]
-        fy += h * wy[i]
+        fx += wx[i]
+        fy += wy[i]
     return fx / total, fy / total
 
 
 @njit(cache=True)
-def run_prescribed(h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, period_length,
-                   wave_speed, dt, n_steps, sample_every, V0, t_out, X_out, V_out):
+def run_prescribed(rod, drag, shape, dt, n_steps, sample_every, V0, t_out, X_out, V_out):
     """RK4 on the mass centre (X, V) of a rod with a prescribed travelling shape (Sect. 4.1).
 
-    g0, g1, g2: Phi, Phi' and Phi'' on a uniform periodic grid of one wavelength of arc length;
-    Phi and Phi' are interpolated by cubic Hermite polynomials. Writes the samples of X and V.
+    ``rod``, ``drag``, ``shape``: the records :data:`PrescribedRod`, :data:`Drag` and
+    :data:`TravellingShape`. g0, g1, g2: Phi, Phi' and Phi'' on a uniform periodic grid of one
+    wavelength of arc length; Phi and Phi' are interpolated by cubic Hermite polynomials. Writes the
+    samples of X and V.
     """
-    n = s_nodes.shape[0]
-    phi = np.zeros(n)
-    phid = np.zeros(n)
-    sn = np.zeros(n)
-    cs = np.zeros(n)
-    vx = np.zeros(n)
-    vy = np.zeros(n)
-    wx = np.zeros(n)
-    wy = np.zeros(n)
+    n = rod.s_nodes.shape[0]
+    work = PrescribedWork(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+                          np.zeros(n), np.zeros(n))
     X = 0.0
     Y = 0.0
     Vx = V0[0]
@@ -797,17 +826,10 @@ def run_prescribed(h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, p
     k = 1
     for step in range(n_steps):
         t = step * dt
-        a1x, a1y = _prescribed_accel(t, Vx, Vy, h, mass, radius, rho_f, mu, cn, fluid, s_nodes, g0,
-                                     g1, g2, period_length, wave_speed, phi, phid, sn, cs, vx, vy, wx, wy)
-        a2x, a2y = _prescribed_accel(t + dt / 2, Vx + dt / 2 * a1x, Vy + dt / 2 * a1y, h, mass,
-                                     radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, period_length,
-                                     wave_speed, phi, phid, sn, cs, vx, vy, wx, wy)
-        a3x, a3y = _prescribed_accel(t + dt / 2, Vx + dt / 2 * a2x, Vy + dt / 2 * a2y, h, mass,
-                                     radius, rho_f, mu, cn, fluid, s_nodes, g0, g1, g2, period_length,
-                                     wave_speed, phi, phid, sn, cs, vx, vy, wx, wy)
-        a4x, a4y = _prescribed_accel(t + dt, Vx + dt * a3x, Vy + dt * a3y, h, mass, radius, rho_f,
-                                     mu, cn, fluid, s_nodes, g0, g1, g2, period_length, wave_speed,
-                                     phi, phid, sn, cs, vx, vy, wx, wy)
+        a1x, a1y = _prescribed_accel(t, Vx, Vy, rod, drag, shape, work)
+        a2x, a2y = _prescribed_accel(t + dt / 2, Vx + dt / 2 * a1x, Vy + dt / 2 * a1y, rod, drag, shape, work)
+        a3x, a3y = _prescribed_accel(t + dt / 2, Vx + dt / 2 * a2x, Vy + dt / 2 * a2y, rod, drag, shape, work)
+        a4x, a4y = _prescribed_accel(t + dt, Vx + dt * a3x, Vy + dt * a3y, rod, drag, shape, work)
         X += dt * Vx + dt * dt / 6 * (a1x + a2x + a3x)
         Y += dt * Vy + dt * dt / 6 * (a1y + a2y + a3y)
         Vx += dt / 6 * (a1x + 2 * a2x + 2 * a3x + a4x)
@@ -842,7 +864,7 @@ def rhs(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, y, kappa, out
     wy = np.zeros(n)
     if fluid:
         node_velocities(h, v[0], v[1], sin_p, cos_p, phid, vx, vy)
-        taylor_drag(vx, vy, sin_p, cos_p, radius, rho_f, mu, cn, wx, wy)
+        taylor_drag(vx, vy, sin_p, cos_p, h, radius, rho_f, mu, cn, 0.0, 0.0, wx, wy)  # h W, N
     rphi = np.zeros(n)
     for i in range(n - 1):
         moment = EI[i] * ((phi[i + 1] - phi[i]) / h - kappa[i]) + delta[i] * (phid[i + 1] - phid[i]) / h
@@ -858,8 +880,8 @@ def rhs(h, mass, inertia, EI, delta, radius, fluid, rho_f, mu, cn, y, kappa, out
     rx = np.zeros(n)
     ry = np.zeros(n)
     for i in range(n):
-        rx[i] = h * wx[i]
-        ry[i] = h * wy[i]
+        rx[i] = wx[i]
+        ry[i] = wy[i]
     band = np.zeros((3 * n - 2, 2 * BANDS + 1))
     rhs_ = np.zeros(3 * n - 2)
     ax, ay = reduced_solve(band, rhs_, sin_p, cos_p, h, mass, inertia.copy(), np.zeros(max(n - 1, 1)),

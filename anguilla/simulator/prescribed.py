@@ -46,9 +46,11 @@ def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample
         t_out = np.zeros(n_out)
         X_out = np.zeros((n_out, 2))
         V_out = np.zeros((n_out, 2))
-        k = _kernels.run_prescribed(h, m, body.a_nodes, rho_f, mu, cn, body_force is not None, s,
-                                    g0, g1, g2, profile.length, wave_speed, dt, n_steps,
-                                    sample_every, np.asarray(com_velocity, float), t_out, X_out, V_out)
+        rod = _kernels.PrescribedRod(float(h), np.asarray(m, float), np.asarray(body.a_nodes, float), s)
+        drag = _kernels.Drag(body_force is not None, float(rho_f), float(mu), float(cn))
+        shape = _kernels.TravellingShape(g0, g1, g2, float(profile.length), float(wave_speed))
+        k = _kernels.run_prescribed(rod, drag, shape, dt, n_steps, sample_every, np.asarray(com_velocity, float),
+                                    t_out, X_out, V_out)
         t_out, X_out, V_out = t_out[:k], X_out[:k], V_out[:k]
     else:
         t_out, X_out, V_out = _rk4_numpy(body, evaluate, wave_speed, body_force, dt, n_steps,

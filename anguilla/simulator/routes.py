@@ -113,68 +113,100 @@ FIXED_STEP_REFUSE = 1.0e3
 
 def _run_prescribed(su):
     """Sect. 4.1: RK4 on the mass centre of the prescribed travelling shape."""
-    sample_every = max(1, int(round(su.output_interval / su.dt)))
-    u = su.frequency * su.profile.length
-    t, q, v = prescribed.simulate_prescribed(su.body, su.profile, u, su.law, su.t_end, su.dt,
-                                             sample_every, su.com_velocity)
+    drive, sampling, dt = su.drive, su.sampling, su.integration.dt
+    sample_every = max(1, int(round(sampling.output_interval / dt)))
+    u = drive.frequency * drive.profile.length
+    t, q, v = prescribed.simulate_prescribed(su.body, drive.profile, u, su.fluid.law, sampling.t_end, dt,
+                                             sample_every, sampling.com_velocity)
     return su.result(t, q, v, complete=True, wave_speed=u)
 
 def _run_periodic(su):
     """App. B.2: periodic ends, with a scipy method (DOP853 unless another was named)."""
-    return _run_scipy(su.body, su.curvature, su.law, su.q0, su.v0, su.t_end, su.output_interval,
-                      "DOP853" if su.method == "sbdf2" else su.method, su.rtol, su.atol, su.result,
+    sampling, integration = su.sampling, su.integration
+    method = "DOP853" if integration.method == "sbdf2" else integration.method
+    return _run_scipy(su.body, su.drive.curvature, su.fluid.law, sampling.q0, sampling.v0, sampling.t_end,
+                      sampling.output_interval, method, integration.rtol, integration.atol, su.result,
                       periodic=True)
 
 def _run_scipy_method(su):
     """The reference path: a scipy ``solve_ivp`` method on the banded accelerations."""
-    return _run_scipy(su.body, su.curvature, su.law, su.q0, su.v0, su.t_end, su.output_interval,
-                      su.method, su.rtol, su.atol, su.result, links=su.reactive, actuation=su.actuation)
+    sampling, integration = su.sampling, su.integration
+    return _run_scipy(su.body, su.drive.curvature, su.fluid.law, sampling.q0, sampling.v0, sampling.t_end,
+                      sampling.output_interval, integration.method, integration.rtol, integration.atol, su.result,
+                      links=su.fluid.reactive, actuation=su.drive.actuation)
 
 def _run_user_law(su):
     """Fixed-step SBDF2 in Python for a user force law (the compiled loop cannot call it)."""
-    return _run_python_fixed(su.body, su.curvature, su.law, su.q0, su.v0, su.t_end, su.dt,
-                             su.output_interval, su.result)
+    sampling = su.sampling
+    return _run_python_fixed(su.body, su.drive.curvature, su.fluid.law, sampling.q0, sampling.v0, sampling.t_end,
+                             su.integration.dt, sampling.output_interval, su.result)
+
+def _sbdf2_steps(su):
+    """The steps of the SBDF2 runs: three coarse-to-fine for the extrapolated schemes, else one."""
+    body, drive, integration, output_interval = su.body, su.drive, su.integration, su.sampling.output_interval
+    scheme = integration.scheme
+    if scheme not in ("extrapolated", "tolerance"):
+        return (integration.dt if scheme == "fixed" else INITIAL_STEP,)
+    if integration.coarse_step is not None:
+        target = integration.coarse_step
+    elif scheme == "extrapolated":
+        # the coarse step: about period / 500, and a divisor of the output interval so that
+        # the runs are sampled at step ends (no interpolation error in the extrapolation) ...
+        target = EXTRAPOLATION_STEP / drive.frequency
+    else:
+        # ... or chosen from the tolerance (see TOLERANCE_STEP) ...
+        # (a looser tolerance starts no coarser: the k^2 check (i) would only halve it back, at a
+        # cost -- measured, 1e-2 from 3.6 ms took more steps than 1e-3 from 2 ms)
+        target = TOLERANCE_STEP / drive.frequency * min(integration.tolerance / DEFAULT_TOLERANCE, 1.0) ** 0.25
+    # ... and small enough that the finest run resolves the rod's first bending oscillation
+    resolution = BENDING_RESOLUTION if scheme == "extrapolated" else TOLERANCE_BENDING_RESOLUTION
+    target = min(target, 2.0 * resolution / first_bending_frequency(body))
+    if target >= output_interval and scheme == "tolerance":
+        # a multiple of the output interval (samples between step ends are interpolated by
+        # cubic Hermite polynomials, an error of higher order than the extrapolation's)
+        coarse = output_interval * np.floor(target / output_interval * (1 + 1e-12))
+    else:
+        coarse = output_interval / np.ceil(output_interval / target * (1 - 1e-12))
+    return (2.0 * coarse, coarse, coarse / 2.0)
+
+
+def _raise_failed(run, res, scheme):
+    """A run's state became non-finite or lost its stiffness: say so, with the partial result."""
+    if run.status == 3:
+        raise SimulationError(f"the actuation's d kappa_pref / d kappa reached 1 at a joint near t = "
+                              f"{res.t[-1]:.4f} s: the joint has no stiffness left (EI (1 - d kappa_pref / "
+                              "d kappa) <= 0); the partial result is in .result", res)
+    if run.status == 2:
+        raise SimulationError(f"with softening the bending stiffness became <= 0 near t = "
+                              f"{res.t[-1]:.4f} s (h^2 |kappa| / (4 alpha b) >= 1: use more "
+                              "links or a smaller amplitude); the partial result is in .result", res)
+    hint = {"adaptive": "the error-controlled step fell below 1e-9 s",
+            "fixed": "the fixed step is too large: leave dt unset for the default, or take "
+                     "a smaller dt",
+            "extrapolated": f"even at dt = {run.stepper.step:.3g} s",
+            "tolerance": f"even at dt = {run.stepper.step:.3g} s"}[scheme]
+    raise SimulationError(f"the state became non-finite near t = {res.t[-1]:.4f} s "
+                          f"({hint}); the partial result is in .result", res)
+
 
 def _run_sbdf2(su):
     """The compiled SBDF2 loop: the extrapolated default, a fixed step or the adaptive step."""
-    body, curvature, law, scheme = su.body, su.curvature, su.law, su.scheme
-    t_end, output_interval, period, wave_speed = su.t_end, su.output_interval, su.period, su.wave_speed
-    q0, v0, make_result = su.q0, su.v0, su.result
-    weights = _error_weights(body, q0, su.frequency, su.wavelengths)
+    body, drive, integration, scheme = su.body, su.drive, su.integration, su.integration.scheme
+    t_end, output_interval, period, wave_speed = su.sampling.t_end, su.sampling.output_interval, su.period, drive.wave_speed
+    q0, v0, make_result, tolerance = su.sampling.q0, su.sampling.v0, su.result, integration.tolerance
+    weights = _error_weights(body, q0, drive.frequency, drive.wavelengths)
     sample_times = np.arange(0.0, t_end + 0.5 * output_interval, output_interval)
     sample_times = sample_times[sample_times <= t_end * (1 + 1e-12)]
     extrapolating = scheme in ("extrapolated", "tolerance")
-    if extrapolating:
-        if scheme == "extrapolated":
-            # the coarse step: about period / 500, and a divisor of the output interval so that
-            # the runs are sampled at step ends (no interpolation error in the extrapolation) ...
-            target = EXTRAPOLATION_STEP / su.frequency if su.coarse_step is None else su.coarse_step
-        else:
-            # ... or chosen from the tolerance (see TOLERANCE_STEP) ...
-            # (a looser tolerance starts no coarser: the k^2 check (i) would only halve it back, at a
-            # cost -- measured, 1e-2 from 3.6 ms took more steps than 1e-3 from 2 ms)
-            target = (TOLERANCE_STEP / su.frequency * min(su.tolerance / DEFAULT_TOLERANCE, 1.0) ** 0.25
-                      if su.coarse_step is None else su.coarse_step)
-        # ... and small enough that the finest run resolves the rod's first bending oscillation
-        resolution = BENDING_RESOLUTION if scheme == "extrapolated" else TOLERANCE_BENDING_RESOLUTION
-        target = min(target, 2.0 * resolution / first_bending_frequency(body))
-        if target >= output_interval and scheme == "tolerance":
-            # a multiple of the output interval (samples between step ends are interpolated by
-            # cubic Hermite polynomials, an error of higher order than the extrapolation's)
-            coarse = output_interval * np.floor(target / output_interval * (1 + 1e-12))
-        else:
-            coarse = output_interval / np.ceil(output_interval / target * (1 - 1e-12))
-        steps = (2.0 * coarse, coarse, coarse / 2.0)
-    else:
-        steps = (su.dt if scheme == "fixed" else INITIAL_STEP,)
+    steps = _sbdf2_steps(su)
 
     def new_run(step):
-        stepper = _Stepper(body, su.actuation, su.forcings, su.soft, weights,
-                           adaptive=scheme == "adaptive", step=step, tol=su.tol, max_step=su.max_step,
+        stepper = _Stepper(body, drive.actuation, su.fluid.forcings, drive.soft, weights,
+                           adaptive=scheme == "adaptive", step=step, tol=integration.tol, max_step=integration.max_step,
                            q0=q0, v0=v0)
         return _Run(stepper, q0, v0, stepper.history.state[0].copy())
 
-    until_converged, mas_tolerance, dt = su.until_converged, su.mas_tolerance, su.dt
+    until_converged, mas_tolerance, dt = integration.until_converged, integration.mas_tolerance, integration.dt
     runs = [new_run(k) for k in steps]
     chunk = t_end if not until_converged else period
     checks = []
@@ -194,7 +226,7 @@ def _run_sbdf2(su):
                                _speed_differences(body, runs, period, wave_speed, output_interval))
             extrapolation_estimate = (np.inf if failed else _extrapolation_estimate(runs, body, period, wave_speed,
                                                                                   output_interval))
-            if _accepted(scheme, estimate, ratio, extrapolation_estimate, su.tolerance) or \
+            if _accepted(scheme, estimate, ratio, extrapolation_estimate, tolerance) or \
                     refinements == MAX_REFINEMENTS:
                 break
             # the runs are not yet in the range where their error is C k^2 (the differences do
@@ -205,25 +237,9 @@ def _run_sbdf2(su):
             runs = runs[1:] + [new_run(runs[-1].stepper.step / 2.0)]
         failed = [r for r in runs if r.status != 0]
         if failed:
-            r = failed[0]
-            res = make_result(*r.samples(), complete=False)
-            res.steps = _statistics(runs, scheme, refinements, estimate, ratio, extrapolation_estimate,
-                                    su.tolerance)
-            if r.status == 3:
-                raise SimulationError(f"the actuation's d kappa_pref / d kappa reached 1 at a joint near t = "
-                                      f"{res.t[-1]:.4f} s: the joint has no stiffness left (EI (1 - d kappa_pref / "
-                                      "d kappa) <= 0); the partial result is in .result", res)
-            if r.status == 2:
-                raise SimulationError(f"with softening the bending stiffness became <= 0 near t = "
-                                      f"{res.t[-1]:.4f} s (h^2 |kappa| / (4 alpha b) >= 1: use more "
-                                      "links or a smaller amplitude); the partial result is in .result", res)
-            hint = {"adaptive": "the error-controlled step fell below 1e-9 s",
-                    "fixed": "the fixed step is too large: leave dt unset for the default, or take "
-                             "a smaller dt",
-                    "extrapolated": f"even at dt = {r.stepper.step:.3g} s",
-                    "tolerance": f"even at dt = {r.stepper.step:.3g} s"}[scheme]
-            raise SimulationError(f"the state became non-finite near t = {res.t[-1]:.4f} s "
-                                  f"({hint}); the partial result is in .result", res)
+            res = make_result(*failed[0].samples(), complete=False)
+            res.steps = _statistics(runs, scheme, refinements, estimate, ratio, extrapolation_estimate, tolerance)
+            _raise_failed(failed[0], res, scheme)
         t_reached = t_stop
         if not until_converged:
             continue
@@ -238,24 +254,24 @@ def _run_sbdf2(su):
     if until_converged and converged is None:
         converged = False
     res = make_result(*_combine(runs, scheme))
-    res.steps = _statistics(runs, scheme, refinements, estimate, ratio, extrapolation_estimate, su.tolerance)
+    res.steps = _statistics(runs, scheme, refinements, estimate, ratio, extrapolation_estimate, tolerance)
     res.converged = converged
     _check_actuation(su, res)
     if scheme == "fixed":
         _check_fixed_step(res, dt)
-    elif extrapolating and not _accepted(scheme, estimate, ratio, extrapolation_estimate, su.tolerance):
+    elif extrapolating and not _accepted(scheme, estimate, ratio, extrapolation_estimate, tolerance):
         if scheme == "tolerance" and estimate <= REFINE_THRESHOLD and ratio >= ORDER_RATIO_MIN:
             message = (f"the time step was halved {MAX_REFINEMENTS} times and the extrapolated MAS's error "
                        f"estimate is still {extrapolation_estimate:.2g} (relative), above tolerance = "
-                       f"{su.tolerance:g}")
+                       f"{tolerance:g}")
         else:
             message = (f"the time step was halved {MAX_REFINEMENTS} times and the runs are still "
                        f"not converging as k^2 (finest run's estimated error {estimate:.2g}, "
                        f"relative; differences falling by {ratio:.2f} per halving, 4 expected): the "
                        f"extrapolated result may be off by more than "
-                       f"{su.tolerance if scheme == 'tolerance' else 1e-3:g}. This is outside the "
+                       f"{tolerance if scheme == 'tolerance' else 1e-3:g}. This is outside the "
                        "parameter range where the default's accuracy was measured")
-        if not su.allow_unreliable:
+        if not integration.allow_unreliable:
             raise SimulationError(message + "; the result is in .result (allow_unreliable=True returns "
                                   "it with an AccuracyWarning)", res)
         warnings.warn(message + ".", AccuracyWarning, stacklevel=3)  # at the caller of simulate
@@ -300,7 +316,7 @@ class _Run:
 
 def _check_actuation(su, res):
     """Stop with the partial result if the actuation says its own state ran away (a CPG's phase slip)."""
-    check = getattr(su.actuation, "check", None)
+    check = getattr(su.drive.actuation, "check", None)
     message = check(su.body, res.t, res.actuation_state) if check is not None else None
     if message:
         res.complete = False
@@ -537,10 +553,11 @@ def _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval, 
         t_new = (step + 1) * dt
         wx, wy = law(x, y, vx, vy, qs[2:], t_new)
         nvp = np.zeros(n)
-        nvx, nvy = kern._sbdf_step(rod_record, c, np.sin(qs[2:]), np.cos(qs[2:]), vs[2:].copy(), hv[0], hv[1],
-                                   hv[2:].copy(), hq[2:].copy(), b.EI, b.delta, np.asarray(ev(t_new)[0], float),
-                                   b.h * np.asarray(wx, float), b.h * np.asarray(wy, float), np.zeros(n),
-                                   work, nvp)
+        extrapolated = kern.Extrapolated(np.sin(qs[2:]), np.cos(qs[2:]), vs[2:].copy())
+        history = kern.HistoryPart(float(hv[0]), float(hv[1]), hv[2:].copy(), hq[2:].copy())
+        joints = kern.Joints(b.EI, b.delta, np.asarray(ev(t_new)[0], float))
+        forces = kern.LinkForces(b.h * np.asarray(wx, float), b.h * np.asarray(wy, float), np.zeros(n))
+        nvx, nvy = kern._sbdf_step(rod_record, c, extrapolated, history, joints, forces, work, nvp)
         nv = np.concatenate([[nvx, nvy], nvp])
         nq = q + dt * nv if first else (4 * q - qp) / 3 + c * nv
         qp, vp, q, v = q, v, nq, nv

@@ -136,56 +136,127 @@ def _initial_state(body, curvature, initial_state):
                          "= (x1, y1, phi_1..phi_N) and their rates")
     return q, v
 
+#: "X applies only with Y": arguments that mean something only beside another, refused where they
+#: would be ignored (each ran silently before: issue 24's demanding-user rerun). One row each:
+#: (name, its default, the condition under which it is ignored, the message's reason). The value is
+#: checked (validation.real) before it is compared with the default. Refusals that depend on the
+#: route or the scheme are in the builders below, beside the choice they follow from.
+APPLIES_ONLY_WITH = (
+    ("damping_coefficient", bodymod.DEFAULT_DAMPING_COEFFICIENT, lambda a: a["damping"] is not None,
+     "would be ignored with damping = {damping!r}, which sets delta itself: give one of them"),
+    ("reference_modulus", 0.7e6,
+     lambda a: a["activation"] != "constant-activation" and a["prescribed_shape"] is None,
+     "applies to activation = 'constant-activation' (the stiffness its activation is scaled from); it would "
+     "be ignored with activation = {activation_name!r}"),
+    ("muscle_arm", 1.0, lambda a: not a["softening"],
+     "applies to softening = True (the muscles' arm in the softening term (59)); it would be ignored without it"),
+    ("mas_tolerance", 1.0e-4, lambda a: not a["until_converged"],
+     "applies to until_converged = True (when to stop); it would be ignored without it"),
+    ("viscosity", 1.0e-3, lambda a: a["fluid"] is False or a["fluid"] is None,
+     "would be ignored with fluid = {fluid!r} (no fluid): it applies to Taylor's drag and the reactive forces"),
+    ("fluid_density", 1.0e3, lambda a: a["fluid"] is False or a["fluid"] is None,
+     "would be ignored with fluid = {fluid!r} (no fluid): it applies to Taylor's drag and the reactive forces"),
+    ("normal_coefficient", 1.0, lambda a: a["fluid"] is False or a["fluid"] is None,
+     "would be ignored with fluid = {fluid!r} (no fluid): it applies to Taylor's drag and the reactive forces"),
+)
+#: the ranges the rows' values are checked in first: (low, high, low_open)
+_APPLIES_ONLY_RANGES = {"damping_coefficient": (0.0, None, False), "reference_modulus": (0.0, None, True),
+                        "muscle_arm": (0.0, 1.0, True), "mas_tolerance": (0.0, 1.0, True),
+                        "viscosity": (0.0, None, True), "fluid_density": (0.0, None, True),
+                        "normal_coefficient": (0.0, None, True)}
+
+
+def _refuse_ignored(arguments):
+    """Refuse, naming it, any argument of :data:`APPLIES_ONLY_WITH` given where it would be ignored."""
+    activation = arguments["activation"]
+    context = dict(arguments, activation_name=activation if isinstance(activation, str) else type(activation).__name__)
+    for name, default, ignored, reason in APPLIES_ONLY_WITH:
+        low, high, low_open = _APPLIES_ONLY_RANGES[name]
+        value = validation.real(name, arguments[name], low, high, low_open=low_open)
+        if value != default and ignored(arguments):
+            raise ValueError(f"{name} = {arguments[name]!r} " + reason.format(**context))
+
+
 @dataclass(frozen=True)
-class SetUp:
-    """A validated run: everything ``simulate`` checked once, for the route that runs it.
+class Drive:
+    """What drives the rod: its preferred curvature, the actuation that sets it each step, the rhythm."""
 
-    ``route`` picks the runner from :data:`_ROUTES` ("sbdf2", "python", "scipy", "periodic",
-    "prescribed"); ``scheme`` the SBDF2 variant ("tolerance", "extrapolated", "fixed", "adaptive").
-    """
+    curvature: object  #: the preferred curvature (anguilla.shapes.curvature.Curvature)
+    actuation: object  #: what sets it each step (anguilla.drives.actuation.Actuation)
+    frequency: float  #: Hz
+    wave_speed: float  #: m/s
+    wavelengths: float  #: waves per body length
+    soft: np.ndarray  #: the softening fraction per unit |kappa| at each joint (zeros without softening), m
+    profile: object = None  #: the prescribed shape (route "prescribed")
 
-    route: str
-    scheme: str
-    body: bodymod.Body
-    curvature: object
-    law: object
-    wave_speed: float
-    frequency: float
-    wavelengths: float
-    t_end: float
-    output_interval: float
+
+@dataclass(frozen=True)
+class Fluid:
+    """What the fluid does: a numpy law for the reference paths and diagnostics, the compiled forcings."""
+
+    law: object  #: law(x, y, vx, vy, phi, t) -> (Wx, Wy), N/m, or None (no resistive force)
+    forcings: tuple = ()  #: the compiled forcings, summed (anguilla.fluids.forcing)
+    reactive: object = None  #: the reactive link model (anguilla.fluids.reactive.LinkModel), or None
+    user_law: bool = False  #: the law is a user's Python callable (runs on the reference paths)
+
+
+@dataclass(frozen=True)
+class Integration:
+    """How the run is integrated: the route (runner of anguilla.simulator.routes) and its step options."""
+
+    route: str  #: "sbdf2", "python", "scipy", "periodic" or "prescribed"
+    scheme: str  #: the SBDF2 variant ("tolerance", "extrapolated", "fixed", "adaptive"), None off that loop
+    method: str
     dt: float
     tol: float
+    rtol: float
+    atol: float
     max_step: float
     coarse_step: float
     tolerance: float
     until_converged: bool
     mas_tolerance: float
-    method: str
-    rtol: float
-    atol: float
-    soft: np.ndarray
-    q0: np.ndarray
-    v0: np.ndarray
-    params: dict
-    profile: object = None  #: the prescribed shape (route "prescribed")
-    reactive: object = None  #: the reactive link model (anguilla.fluids.reactive.LinkModel), or None
     allow_unreliable: bool = False  #: warn instead of refusing a run past the accuracy contract
-    com_velocity: tuple = (0.0, 0.0)  #: its starting velocity, m/s
-    actuation: object = None  #: what sets the preferred curvature (anguilla.drives.actuation)
-    forcings: tuple = ()  #: the compiled forcings, summed (anguilla.fluids.forcing)
+
+
+@dataclass(frozen=True)
+class Sampling:
+    """When the run stops and how often it is sampled (s); where it starts."""
+
+    t_end: float
+    output_interval: float
+    q0: np.ndarray  #: (x1, y1, phi_1..phi_N) at t = 0
+    v0: np.ndarray  #: their rates
+    com_velocity: tuple = (0.0, 0.0)  #: the prescribed route's starting mass-centre velocity, m/s
+
+
+@dataclass(frozen=True)
+class SetUp:
+    """A validated run: everything ``simulate`` checked once, for the route that runs it, by concern."""
+
+    body: bodymod.Body
+    drive: Drive
+    fluid: Fluid
+    integration: Integration
+    sampling: Sampling
+    params: dict  #: simulate's arguments as plain data (result.parameters: provenance)
+
+    @property
+    def route(self):
+        return self.integration.route
 
     @property
     def period(self):
-        return 1.0 / self.frequency
+        return 1.0 / self.drive.frequency
 
     def result(self, t, q, v, state=None, complete=True, wave_speed=None):
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:],
-                                self.body, self.curvature, self.law, self.period,
-                                self.wave_speed if wave_speed is None else wave_speed,
-                                self.params, complete, reactive=self.reactive,
-                                actuation=self.actuation,
+                                self.body, self.drive.curvature, self.fluid.law, self.period,
+                                self.drive.wave_speed if wave_speed is None else wave_speed,
+                                self.params, complete, reactive=self.fluid.reactive,
+                                actuation=self.drive.actuation,
                                 actuation_state=np.zeros((len(t), 0)) if state is None else state)
+
 
 #: simulate's arguments that describe the rod; a ``body=`` given to simulate replaces them
 BODY_GEOMETRY = ("length", "radius", "height", "n_links", "density", "youngs_modulus", "damping_coefficient",
@@ -215,57 +286,105 @@ def check_body_arguments(body, given, defaults):
 
 
 def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulus,
-            damping_coefficient, damping, taper, circular, activation, mean_curvature, wavelengths,
-            frequency, reference_modulus, softening, fluid, fluid_density, viscosity,
-            normal_coefficient, t_end, dt, output_interval, until_converged, mas_tolerance, method,
-            rtol, atol, max_step, coarse_step, initial_state, prescribed_shape, ends, muscle_arm,
-            envelope, hydrodynamics, added_mass_coefficient, allow_unreliable, tolerance=None, scheme=None,
-            body=None):
-    """Check every argument of :func:`simulate` once, before any work; return a :class:`SetUp`."""
-    arguments = dict(locals())
-    if body is None:
-        body = bodymod.make_body(length=length, n_links=n_links, radius=radius, height=height,
-                                 taper=taper, circular=circular, density=density,
-                                 youngs_modulus=youngs_modulus,
-                                 damping_coefficient=damping_coefficient, damping=damping)
-    else:
-        if not isinstance(body, bodymod.Body):
-            raise ValueError(f"body = {body!r} must be an anguilla.rod.body.Body (e.g. anguilla.rod.body.named_body"
-                             "('american-eel')), or None for the rod the geometry arguments describe")
-        # simulate() has refused geometry arguments that the body would make it ignore
-        # (check_body_arguments); they are left out of the provenance, which records the body
-        for name in BODY_GEOMETRY:
-            arguments.pop(name, None)
-        length = body.length
-        # provenance: the body by name and source, not as '<Body>'
-        arguments["body"] = {"name": body.name, "n_links": body.n_links, "length": body.length, "source": body.source}
+           damping_coefficient, damping, taper, circular, activation, mean_curvature, wavelengths,
+           frequency, reference_modulus, softening, fluid, fluid_density, viscosity,
+           normal_coefficient, t_end, dt, output_interval, until_converged, mas_tolerance, method,
+           rtol, atol, max_step, coarse_step, initial_state, prescribed_shape, ends, muscle_arm,
+           envelope, hydrodynamics, added_mass_coefficient, allow_unreliable, tolerance=None, scheme=None,
+           body=None):
+    """Check every argument of :func:`simulate` once, before any work; return a :class:`SetUp`.
+
+    One builder per concern, in the order each needs the one before: the body, the refusals of
+    :data:`APPLIES_ONLY_WITH`, the drive, the fluid, the sampling, the integration (its route and
+    scheme), then the start and what depends on the route.
+    """
+    arguments = dict(locals())  # every argument by name: the refusals' table and the provenance
+    body, provenance = _build_body(arguments)
     validation.boolean("softening", softening)
-    # arguments that mean something only with another one are refused where they would be ignored
-    # (each ran silently: issue 24's demanding-user rerun)
-    if damping is not None and validation.real("damping_coefficient", damping_coefficient, 0.0) != \
-            bodymod.DEFAULT_DAMPING_COEFFICIENT:
-        raise ValueError(f"damping_coefficient = {damping_coefficient!r} would be ignored with damping = {damping!r}, "
-                         "which sets delta itself: give one of them")
-    if (activation != "constant-activation" and prescribed_shape is None
-            and validation.real("reference_modulus", reference_modulus, 0.0, low_open=True) != 0.7e6):
-        raise ValueError(f"reference_modulus = {reference_modulus!r} applies to activation = 'constant-activation' "
-                         "(the stiffness its activation is scaled from); it would be ignored with "
-                         f"activation = {activation if isinstance(activation, str) else type(activation).__name__!r}")
-    if not softening and validation.real("muscle_arm", muscle_arm, 0.0, 1.0, low_open=True) != 1.0:
-        raise ValueError(f"muscle_arm = {muscle_arm!r} applies to softening = True (the muscles' arm in the "
-                         "softening term (59)); it would be ignored without it")
-    if not validation.boolean("until_converged", until_converged) and \
-            validation.real("mas_tolerance", mas_tolerance, 0.0, 1.0, low_open=True) != 1.0e-4:
-        raise ValueError(f"mas_tolerance = {mas_tolerance!r} applies to until_converged = True (when to stop); "
-                         "it would be ignored without it")
-    for name, value, default, low in (("viscosity", viscosity, 1.0e-3, 0.0), ("fluid_density", fluid_density, 1.0e3, 0.0),
-                                      ("normal_coefficient", normal_coefficient, 1.0, 0.0)):
-        value = validation.real(name, value, low, low_open=True)
-        if (fluid is False or fluid is None) and value != default:
-            raise ValueError(f"{name} = {value!r} would be ignored with fluid = {fluid!r} (no fluid): it applies "
-                             "to Taylor's drag and the reactive forces")
+    validation.boolean("until_converged", until_converged)
+    _refuse_ignored(arguments)
     allow_unreliable = validation.boolean("allow_unreliable", allow_unreliable)
     muscle_arm = validation.real("muscle_arm", muscle_arm, 0.0, 1.0, low_open=True)
+    curvature, given_actuation, frequency, wave_speed = _build_curvature(
+        body, activation=activation, amplitude=amplitude, mean_curvature=mean_curvature, wavelengths=wavelengths,
+        frequency=frequency, reference_modulus=reference_modulus, envelope=envelope,
+        prescribed_shape=prescribed_shape)
+    wavelengths = float(wavelengths)
+    fluid_ = _build_fluid(body, fluid=fluid, fluid_density=fluid_density, viscosity=viscosity,
+                          normal_coefficient=normal_coefficient, hydrodynamics=hydrodynamics,
+                          added_mass_coefficient=added_mass_coefficient, prescribed_shape=prescribed_shape,
+                          ends=ends, softening=softening, method=method)
+    t_end, dt, output_interval = _build_sampling(
+        t_end=t_end, dt=dt, output_interval=output_interval, frequency=frequency, method=method,
+        until_converged=until_converged, prescribed_shape=prescribed_shape, fluid=fluid, user_law=fluid_.user_law)
+    mas_tolerance = validation.real("mas_tolerance", mas_tolerance, 0.0, 1.0, low_open=True)
+    validation.choice("ends", ends, ENDS)
+    if prescribed_shape is not None:
+        _check_prescribed_options(prescribed_shape, method=method, ends=ends, softening=softening, rtol=rtol,
+                                  atol=atol, initial_state=initial_state)
+    scheme, tol, tolerance, rtol, atol, max_step, coarse_step = _build_scheme(
+        method=method, ends=ends, prescribed_shape=prescribed_shape, dt=dt, rtol=rtol, atol=atol,
+        scheme=scheme, tolerance=tolerance, coarse_step=coarse_step, max_step=max_step,
+        output_interval=output_interval, frequency=frequency)
+    _check_sample_size(body, t_end, output_interval, dt, rtol)
+    q0, v0 = _initial_state(body, curvature, None if prescribed_shape else initial_state)
+    if prescribed_shape is None:
+        _check_resolution(body, curvature, frequency, allow_unreliable)
+    if fluid_.user_law and prescribed_shape is None:
+        _check_force_law(fluid, body, q0, v0)
+    params = {name: _provenance(value) for name, value in provenance.items()}
+    params.update(frequency=frequency, dt=dt, rtol=rtol, atol=atol, scheme=scheme, tolerance=tolerance,
+                  max_step=max_step if scheme == "adaptive" else None)
+    profile, com_velocity = None, (0.0, 0.0)
+    if prescribed_shape is not None:
+        # one period of the profile per wavelength: l / wavelengths of arc length
+        profile = profiles.Profile(prescribed_shape, amplitude, body.length / wavelengths)
+        com_velocity = _prescribed_start(initial_state)
+        dt = PRESCRIBED_DT if dt is None else dt
+        params.update(prescribed_shape=prescribed_shape, dt=dt)
+        if abs(max(1, round(output_interval / dt)) * dt - output_interval) > 1e-9 * output_interval:
+            raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r}")
+    route = _route(body, prescribed_shape=prescribed_shape, softening=softening, method=method, ends=ends,
+                   taper=taper, user_law=fluid_.user_law, dt=dt)
+    actuation = actuation_models.as_actuation(curvature) if given_actuation is None else given_actuation
+    _check_actuation_route(actuation, route, softening)
+    # the kernel multiplies this softening fraction per unit |kappa| by |kappa| at every step
+    soft = (calcium.softening_fraction(1.0, body.b_joints, body.h, muscle_arm) if softening
+            else np.zeros(body.n_links - 1))
+    drive = Drive(curvature=curvature, actuation=actuation, frequency=frequency, wave_speed=wave_speed,
+                  wavelengths=wavelengths, soft=soft, profile=profile)
+    integration = Integration(route=route, scheme=scheme, method=method, dt=dt, tol=tol, rtol=rtol, atol=atol,
+                              max_step=max_step, coarse_step=coarse_step, tolerance=tolerance,
+                              until_converged=until_converged, mas_tolerance=mas_tolerance,
+                              allow_unreliable=allow_unreliable)
+    sampling = Sampling(t_end=t_end, output_interval=output_interval, q0=q0, v0=v0, com_velocity=com_velocity)
+    return SetUp(body=body, drive=drive, fluid=fluid_, integration=integration, sampling=sampling, params=params)
+
+
+def _build_body(arguments):
+    """The body -- the one given, or the rod the geometry arguments describe -- and the arguments to record."""
+    body = arguments["body"]
+    if body is None:
+        body = bodymod.make_body(length=arguments["length"], n_links=arguments["n_links"],
+                                 radius=arguments["radius"], height=arguments["height"], taper=arguments["taper"],
+                                 circular=arguments["circular"], density=arguments["density"],
+                                 youngs_modulus=arguments["youngs_modulus"],
+                                 damping_coefficient=arguments["damping_coefficient"], damping=arguments["damping"])
+        return body, dict(arguments)
+    if not isinstance(body, bodymod.Body):
+        raise ValueError(f"body = {body!r} must be an anguilla.rod.body.Body (e.g. anguilla.rod.body.named_body"
+                         "('american-eel')), or None for the rod the geometry arguments describe")
+    # simulate() has refused geometry arguments that the body would make it ignore
+    # (check_body_arguments); they are left out of the provenance, which records the body
+    provenance = {name: value for name, value in arguments.items() if name not in BODY_GEOMETRY}
+    # the body by name and source, not as '<Body>'
+    provenance["body"] = {"name": body.name, "n_links": body.n_links, "length": body.length, "source": body.source}
+    return body, provenance
+
+
+def _build_curvature(body, *, activation, amplitude, mean_curvature, wavelengths, frequency, reference_modulus,
+                     envelope, prescribed_shape):
+    """The preferred curvature, the actuation object if one was given, the frequency (Hz) and wave speed (m/s)."""
     mean_curvature = validation.real("mean_curvature", mean_curvature)
     # checked here, before the activation uses them (a callable activation with wavelengths = 0 raised
     # ZeroDivisionError, with frequency = 'abc' numpy's conversion error)
@@ -280,10 +399,10 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
         # an actuation object (anguilla.drives.actuation): the rod starts in the shape of its curvature
         given_actuation = activation
         curvature = activation.curvature
-        wave_speed = getattr(curvature, "wave_speed", None) or float(frequency) * length / float(wavelengths)
+        wave_speed = getattr(curvature, "wave_speed", None) or float(frequency) * body.length / float(wavelengths)
     elif callable(activation):
         curvature = activation if isinstance(activation, act.Curvature) else act.CallableCurvature(activation)
-        wave_speed = getattr(curvature, "wave_speed", None) or float(frequency) * length / float(wavelengths)
+        wave_speed = getattr(curvature, "wave_speed", None) or float(frequency) * body.length / float(wavelengths)
     else:
         curvature = act.sine_activation(amplitude, body, variant=activation, wavelengths=wavelengths,
                                         frequency=frequency, mean_curvature=mean_curvature,
@@ -297,7 +416,7 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
         meant = [(name, value) for name, value, default in (("amplitude", amplitude, 0.025),
                                                             ("mean_curvature", mean_curvature, 0.0))
                  if validation.real(name, value) != default]
-        if own is not None and validation.real("frequency", frequency, 0.0, low_open=True) not in (2.0, float(own)):
+        if own is not None and frequency not in (2.0, float(own)):
             meant.append(("frequency", frequency))
         if meant:
             named = ", ".join(f"{name} = {value!r}" for name, value in meant)
@@ -306,6 +425,12 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
                              "'constant-curvature' or 'constant-activation')")
     frequency = validation.real("frequency", getattr(curvature, "frequency", None) or frequency,
                                 0.0, low_open=True)
+    return curvature, given_actuation, frequency, wave_speed
+
+
+def _build_fluid(body, *, fluid, fluid_density, viscosity, normal_coefficient, hydrodynamics,
+                 added_mass_coefficient, prescribed_shape, ends, softening, method):
+    """The fluid: the numpy law, the compiled forcings and the reactive link model (:class:`Fluid`)."""
     if fluid is True:
         law = taylor_drag_law(body, fluid_density, viscosity, normal_coefficient)
     elif fluid is False or fluid is None:
@@ -344,11 +469,24 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
         if method == "sbdf2" and user_law:
             raise ValueError(f"hydrodynamics = {hydrodynamics!r} with a user force law runs on the "
                              "reference path only: give a scipy method, e.g. method = 'Radau'")
-        coefficient = validation.real("added_mass_coefficient", added_mass_coefficient, 0.0, 10.0)
         rho_f = validation.real("fluid_density", fluid_density, 0.0, low_open=True)
-        links = reactive.LinkModel.for_body(body, rho_f, coefficient)
+        links = reactive.LinkModel.for_body(body, rho_f, added_mass_coefficient)
         if hydrodynamics == "reactive":
             law = None
+    # the compiled forcings, summed in the loop: the drag (or the given one), then the reactive model
+    forcings = ()
+    if isinstance(law, fluid_models.TaylorDrag):
+        forcings += (forcing_models.TaylorDragForcing(law),)
+    elif isinstance(law, forcing_models.Forcing):
+        forcings += (law,)
+    if links is not None:
+        forcings += (forcing_models.ReactiveForcing(links),)
+    return Fluid(law=law, forcings=forcings, reactive=links, user_law=user_law)
+
+
+def _build_sampling(*, t_end, dt, output_interval, frequency, method, until_converged, prescribed_shape, fluid,
+                    user_law):
+    """The run's length, fixed step (if any) and sample interval (s), checked against each other."""
     t_end = validation.real("t_end", t_end, 0.0, 1.0e5, low_open=True)
     validation.choice("method", method, METHODS)
     if dt is not None:
@@ -377,78 +515,91 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
         raise ValueError(f"output_interval = {output_interval!r} s must resolve the activation period "
                          f"1/frequency = {1.0 / frequency:.4g} s: allowed (0, {0.125 / frequency:.4g}] "
                          "(at least 8 samples per period)")
-    validation.boolean("until_converged", until_converged)
-    mas_tolerance = validation.real("mas_tolerance", mas_tolerance, 0.0, 1.0, low_open=True)
-    validation.choice("ends", ends, ENDS)
-    if prescribed_shape is not None:
-        for name, value, default in (("method", method, "sbdf2"), ("ends", ends, "free"),
-                                     ("softening", softening, False), ("rtol", rtol, None),
-                                     ("atol", atol, None)):
-            if value != default:
-                raise ValueError(f"{name} = {value!r} cannot be used with prescribed_shape = "
-                                 f"{prescribed_shape!r} (RK4 on the mass centre at the step dt; "
-                                 "the shape is not integrated)")
-        if initial_state is not None and (not isinstance(initial_state, dict)
-                                          or set(initial_state) != {"com_velocity"}):
-            raise ValueError(f"initial_state = {initial_state!r}: with prescribed_shape it must be "
-                             "{'com_velocity': (vx, vy)} (m/s)")
-    given_scheme, scheme = scheme, None  # scheme becomes the one that runs (None off the SBDF2 loop)
+    return t_end, dt, output_interval
+
+
+def _check_prescribed_options(prescribed_shape, *, method, ends, softening, rtol, atol, initial_state):
+    """Refuse the free rod's options beside a prescribed shape (RK4 on the mass centre only)."""
+    for name, value, default in (("method", method, "sbdf2"), ("ends", ends, "free"),
+                                 ("softening", softening, False), ("rtol", rtol, None),
+                                 ("atol", atol, None)):
+        if value != default:
+            raise ValueError(f"{name} = {value!r} cannot be used with prescribed_shape = "
+                             f"{prescribed_shape!r} (RK4 on the mass centre at the step dt; "
+                             "the shape is not integrated)")
+    if initial_state is not None and (not isinstance(initial_state, dict)
+                                      or set(initial_state) != {"com_velocity"}):
+        raise ValueError(f"initial_state = {initial_state!r}: with prescribed_shape it must be "
+                         "{'com_velocity': (vx, vy)} (m/s)")
+
+
+def _build_scheme(*, method, ends, prescribed_shape, dt, rtol, atol, scheme, tolerance, coarse_step, max_step,
+                  output_interval, frequency):
+    """The SBDF2 scheme and its step options, or the scipy method's tolerances.
+
+    Returns (scheme, tol, tolerance, rtol, atol, max_step, coarse_step); scheme is None off the SBDF2 loop.
+    """
     tol = DEFAULT_RTOL
-    if method == "sbdf2" and ends == "free" and prescribed_shape is None:
-        if atol is not None:
-            raise ValueError(f"atol = {atol!r} is used only by the scipy methods; method = 'sbdf2' "
-                             "scales its tolerance rtol by the size of the motion (see simulate)")
-        if rtol is not None and dt is not None:
-            raise ValueError(f"rtol = {rtol!r} and dt = {dt!r}: give one of them (rtol sets the "
-                             "locally error-controlled step, dt a fixed step)")
-        if given_scheme is not None:
-            validation.choice("scheme", given_scheme, tuple(SCHEMES))
-        # what the step options ask for; with none of them, the default: to the tolerance
-        scheme = ("fixed" if dt is not None else "adaptive" if rtol is not None else
-                  "extrapolated" if coarse_step is not None and tolerance is None else "tolerance")
-        if given_scheme is not None and given_scheme != scheme:
-            needs = {"fixed": "dt (s)", "adaptive": "rtol"}
-            if given_scheme in needs:
-                raise ValueError(f"scheme = {given_scheme!r} needs {needs[given_scheme]}")
-            if dt is not None or rtol is not None:
-                raise ValueError(f"scheme = {given_scheme!r} cannot be used with "
-                                 f"{'dt' if dt is not None else 'rtol'} = {dt if dt is not None else rtol!r} "
-                                 f"(that is scheme = {scheme!r})")
-            scheme = given_scheme
-        if tolerance is not None:
-            if scheme != "tolerance":
-                raise ValueError(f"tolerance = {tolerance!r} is the option of scheme = 'tolerance' (the default); "
-                                 f"it cannot be used with scheme = {scheme!r}"
-                                 + (f" (chosen by {'dt' if scheme == 'fixed' else 'rtol'})" if scheme in ("fixed", "adaptive") else ""))
-            tolerance = validation.real("tolerance", tolerance, MIN_TOLERANCE, MAX_TOLERANCE)
-        elif scheme == "tolerance":
-            tolerance = DEFAULT_TOLERANCE
-        if rtol is not None:
-            tol = validation.real("rtol", rtol, 1e-10, 1e-2)
-        if coarse_step is not None:
-            if scheme not in ("extrapolated", "tolerance"):
-                raise ValueError(f"coarse_step = {coarse_step!r} is an option of the default scheme "
-                                 "('tolerance') and of scheme = 'extrapolated'; it cannot be given with dt or rtol")
-            # the extrapolated scheme rounds it down to a divisor of the output interval; the
-            # tolerance scheme also takes multiples of it (its runs are interpolated to the samples)
-            coarse_step = validation.real("coarse_step", coarse_step, 1e-7,
-                                          output_interval if scheme == "extrapolated" else 0.05 / frequency)
-        if max_step is not None and scheme != "adaptive":
-            raise ValueError(f"max_step = {max_step!r} is an option of the locally error-controlled "
-                             "step (give rtol)")
-        # bounds in periods, so that slow swimmers (0.1 Hz) run as fast ones do (a fifth of a period
-        # at most: 0.1 s at 2 Hz, the bound this had as a fixed number)
-        max_step = validation.real("max_step", 0.05 / frequency if max_step is None else max_step,
-                                   1e-7, 0.2 / frequency)
-    else:
+    if not (method == "sbdf2" and ends == "free" and prescribed_shape is None):
         for name, value in (("max_step", max_step), ("coarse_step", coarse_step), ("tolerance", tolerance),
-                            ("scheme", given_scheme)):
+                            ("scheme", scheme)):
             if value is not None:
                 raise ValueError(f"{name} = {value!r} is an option of method = 'sbdf2' with free "
                                  "ends and no prescribed shape")
         rtol = validation.real("rtol", 1e-8 if rtol is None else rtol, 1e-14, 1.0)
         atol = validation.real("atol", 1e-10 if atol is None else atol, 0.0, 1.0, low_open=True)
-    # the samples (q and v of every run kept in memory): refuse sizes that cannot fit
+        return None, tol, tolerance, rtol, atol, max_step, coarse_step
+    if atol is not None:
+        raise ValueError(f"atol = {atol!r} is used only by the scipy methods; method = 'sbdf2' "
+                         "scales its tolerance rtol by the size of the motion (see simulate)")
+    if rtol is not None and dt is not None:
+        raise ValueError(f"rtol = {rtol!r} and dt = {dt!r}: give one of them (rtol sets the "
+                         "locally error-controlled step, dt a fixed step)")
+    given_scheme = scheme
+    if given_scheme is not None:
+        validation.choice("scheme", given_scheme, tuple(SCHEMES))
+    # what the step options ask for; with none of them, the default: to the tolerance
+    scheme = ("fixed" if dt is not None else "adaptive" if rtol is not None else
+              "extrapolated" if coarse_step is not None and tolerance is None else "tolerance")
+    if given_scheme is not None and given_scheme != scheme:
+        needs = {"fixed": "dt (s)", "adaptive": "rtol"}
+        if given_scheme in needs:
+            raise ValueError(f"scheme = {given_scheme!r} needs {needs[given_scheme]}")
+        if dt is not None or rtol is not None:
+            raise ValueError(f"scheme = {given_scheme!r} cannot be used with "
+                             f"{'dt' if dt is not None else 'rtol'} = {dt if dt is not None else rtol!r} "
+                             f"(that is scheme = {scheme!r})")
+        scheme = given_scheme
+    if tolerance is not None:
+        if scheme != "tolerance":
+            raise ValueError(f"tolerance = {tolerance!r} is the option of scheme = 'tolerance' (the default); "
+                             f"it cannot be used with scheme = {scheme!r}"
+                             + (f" (chosen by {'dt' if scheme == 'fixed' else 'rtol'})" if scheme in ("fixed", "adaptive") else ""))
+        tolerance = validation.real("tolerance", tolerance, MIN_TOLERANCE, MAX_TOLERANCE)
+    elif scheme == "tolerance":
+        tolerance = DEFAULT_TOLERANCE
+    if rtol is not None:
+        tol = validation.real("rtol", rtol, 1e-10, 1e-2)
+    if coarse_step is not None:
+        if scheme not in ("extrapolated", "tolerance"):
+            raise ValueError(f"coarse_step = {coarse_step!r} is an option of the default scheme "
+                             "('tolerance') and of scheme = 'extrapolated'; it cannot be given with dt or rtol")
+        # the extrapolated scheme rounds it down to a divisor of the output interval; the
+        # tolerance scheme also takes multiples of it (its runs are interpolated to the samples)
+        coarse_step = validation.real("coarse_step", coarse_step, 1e-7,
+                                      output_interval if scheme == "extrapolated" else 0.05 / frequency)
+    if max_step is not None and scheme != "adaptive":
+        raise ValueError(f"max_step = {max_step!r} is an option of the locally error-controlled "
+                         "step (give rtol)")
+    # bounds in periods, so that slow swimmers (0.1 Hz) run as fast ones do (a fifth of a period
+    # at most: 0.1 s at 2 Hz, the bound this had as a fixed number)
+    max_step = validation.real("max_step", 0.05 / frequency if max_step is None else max_step,
+                               1e-7, 0.2 / frequency)
+    return scheme, tol, tolerance, rtol, atol, max_step, coarse_step
+
+
+def _check_sample_size(body, t_end, output_interval, dt, rtol):
+    """Refuse a run whose samples (q and v of every run kept in memory) cannot fit."""
     n_samples = int(t_end / output_interval) + 2
     size = n_samples * (body.n_links + 2) * 8 * 2 * (3 if dt is None and rtol is None else 1)
     if size > MAX_SAMPLE_BYTES:
@@ -456,49 +607,42 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
                          f"{output_interval!r} s would keep {size / 2**30:.1f} GiB of samples "
                          f"(allowed up to {MAX_SAMPLE_BYTES / 2**30:.0f} GiB): use fewer links, a "
                          "shorter run or a longer output_interval")
-    q0, v0 = _initial_state(body, curvature, None if prescribed_shape else initial_state)
-    if prescribed_shape is None:
-        _check_resolution(body, curvature, frequency, allow_unreliable)
-    if user_law and prescribed_shape is None:
-        _check_force_law(fluid, body, q0, v0)
-    params = {name: _provenance(value) for name, value in arguments.items()}
-    params.update(frequency=frequency, dt=dt, rtol=rtol, atol=atol, scheme=scheme, tolerance=tolerance,
-                  max_step=max_step if scheme == "adaptive" else None)
 
+
+def _prescribed_start(initial_state):
+    """The prescribed route's starting mass-centre velocity (m/s) from initial_state."""
+    if initial_state is None:
+        return (0.0, 0.0)
+    com_velocity = validation.real_array("initial_state['com_velocity']",
+                                         initial_state.get("com_velocity", (0.0, 0.0)))
+    if com_velocity.shape != (2,):
+        raise ValueError("initial_state['com_velocity'] must be a pair (vx, vy) in m/s")
+    return tuple(com_velocity)
+
+
+def _route(body, *, prescribed_shape, softening, method, ends, taper, user_law, dt):
+    """Which runner of :data:`anguilla.simulator.routes.ROUTES` integrates the run."""
     if prescribed_shape is not None:
-        # one period of the profile per wavelength: l / wavelengths of arc length
-        profile = profiles.Profile(prescribed_shape, amplitude, length / float(wavelengths))
-        com_velocity = (0.0, 0.0)
-        if initial_state is not None:
-            com_velocity = validation.real_array("initial_state['com_velocity']",
-                                                 initial_state.get("com_velocity", (0.0, 0.0)))
-            if com_velocity.shape != (2,):
-                raise ValueError("initial_state['com_velocity'] must be a pair (vx, vy) in m/s")
-            com_velocity = tuple(com_velocity)
-        dt = PRESCRIBED_DT if dt is None else dt
-        params.update(prescribed_shape=prescribed_shape, dt=dt)
-        if abs(max(1, round(output_interval / dt)) * dt - output_interval) > 1e-9 * output_interval:
-            raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r}")
-        route = "prescribed"
-    else:
-        profile, com_velocity = None, (0.0, 0.0)
-        if softening and (method != "sbdf2" or ends != "free" or user_law):
-            raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
-                             "Taylor's drag or no fluid")
-        if ends == "periodic":
-            if taper != 0.0 or not body.uniform:
-                raise ValueError(f"ends = 'periodic' needs a uniform rod; taper = {taper!r} must be 0")
-            route = "periodic"
-        elif method != "sbdf2":
-            route = "scipy"
-        elif user_law:
-            if dt is None:
-                raise ValueError("a user force law (fluid = callable) runs with a fixed step: give "
-                                 "dt (s), or a scipy method (method = 'Radau', ...)")
-            route = "python"
-        else:
-            route = "sbdf2"
-    actuation = actuation_models.as_actuation(curvature) if given_actuation is None else given_actuation
+        return "prescribed"
+    if softening and (method != "sbdf2" or ends != "free" or user_law):
+        raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
+                         "Taylor's drag or no fluid")
+    if ends == "periodic":
+        if taper != 0.0 or not body.uniform:
+            raise ValueError(f"ends = 'periodic' needs a uniform rod; taper = {taper!r} must be 0")
+        return "periodic"
+    if method != "sbdf2":
+        return "scipy"
+    if user_law:
+        if dt is None:
+            raise ValueError("a user force law (fluid = callable) runs with a fixed step: give "
+                             "dt (s), or a scipy method (method = 'Radau', ...)")
+        return "python"
+    return "sbdf2"
+
+
+def _check_actuation_route(actuation, route, softening):
+    """Refuse a closed-loop actuation where it cannot read the body."""
     if actuation.closed_loop and softening:
         raise ValueError(f"softening = True cannot be used with activation = {type(actuation).__name__}(...): the "
                          "softening terms (42) are written for a preferred curvature given in time")
@@ -508,22 +652,3 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
                          "a compiled forcing or no fluid) or on the scipy reference path, not with "
                          + {"python": "a Python force law", "periodic": "periodic ends",
                             "prescribed": "a prescribed shape"}[route])
-    # the compiled forcings, summed in the loop: the drag (or the given one), then the reactive model
-    forcings = ()
-    if isinstance(law, fluid_models.TaylorDrag):
-        forcings += (forcing_models.TaylorDragForcing(law),)
-    elif isinstance(law, forcing_models.Forcing):
-        forcings += (law,)
-    if links is not None:
-        forcings += (forcing_models.ReactiveForcing(links),)
-    # the kernel multiplies this softening fraction per unit |kappa| by |kappa| at every step
-    soft = (calcium.softening_fraction(1.0, body.b_joints, body.h, muscle_arm) if softening
-            else np.zeros(body.n_links - 1))
-    return SetUp(route=route, scheme=scheme, body=body, curvature=curvature, law=law,
-                  wave_speed=wave_speed, frequency=frequency, wavelengths=float(wavelengths),
-                  t_end=t_end, output_interval=output_interval, dt=dt, tol=tol, max_step=max_step,
-                  coarse_step=coarse_step, tolerance=tolerance, until_converged=until_converged,
-                  mas_tolerance=mas_tolerance, method=method, rtol=rtol, atol=atol, soft=soft,
-                  q0=q0, v0=v0, params=params, profile=profile, com_velocity=com_velocity,
-                  allow_unreliable=allow_unreliable,
-                  reactive=links, actuation=actuation, forcings=forcings)

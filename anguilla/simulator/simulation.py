@@ -235,9 +235,25 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         If the run fails, or is refused as unreliable (``allow_unreliable``); ``error.result``
         holds the samples computed until then (None if nothing was run).
     """
-    given = dict(locals())  # every argument, for result.parameters (provenance)
     if isinstance(body, bodymod.Body):
+        given = dict(locals())  # every argument, to find the geometry ones that the body would make it ignore
         defaults = {name: parameter.default for name, parameter in inspect.signature(simulate).parameters.items()}
         _arguments.check_body_arguments(body, given, defaults)
-    setup = _arguments.set_up(**given)
+    setup = _arguments.set_up(
+        # the body
+        amplitude=amplitude, length=length, radius=radius, height=height, n_links=n_links, density=density,
+        youngs_modulus=youngs_modulus, damping_coefficient=damping_coefficient, damping=damping, taper=taper,
+        circular=circular, body=body,
+        # the drive
+        activation=activation, mean_curvature=mean_curvature, wavelengths=wavelengths, frequency=frequency,
+        reference_modulus=reference_modulus, softening=softening, muscle_arm=muscle_arm, envelope=envelope,
+        prescribed_shape=prescribed_shape,
+        # the fluid
+        fluid=fluid, fluid_density=fluid_density, viscosity=viscosity, normal_coefficient=normal_coefficient,
+        hydrodynamics=hydrodynamics, added_mass_coefficient=added_mass_coefficient,
+        # the integration and the sampling
+        t_end=t_end, dt=dt, output_interval=output_interval, until_converged=until_converged,
+        mas_tolerance=mas_tolerance, method=method, rtol=rtol, atol=atol, max_step=max_step,
+        coarse_step=coarse_step, tolerance=tolerance, scheme=scheme, initial_state=initial_state, ends=ends,
+        allow_unreliable=allow_unreliable)
     return routes.ROUTES[setup.route](setup)
