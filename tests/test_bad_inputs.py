@@ -13,7 +13,10 @@ import pytest
 
 import anguilla
 from anguilla.shapes import calcium, curvature
+from anguilla.drives import muscles as muscle_drive_module
+from anguilla.fluids import forcing, resistive
 from anguilla.rod import body
+from anguilla.rod import body as bodymod
 from anguilla import cli
 from anguilla.theory import cnoidal, taylor
 from anguilla.collection import experiments, sweep
@@ -23,7 +26,29 @@ from anguilla.common import validation
 nan, inf = float("nan"), float("inf")
 sim = anguilla.simulate
 
+
+
+class _NoParameters(forcing.Forcing):
+    kernel = forcing.no_force_kernel  # a forcing that forgot parameters(body)
+
+
+def _current_for(**body):
+    return forcing.UniformCurrent(resistive.TaylorDrag.for_body(bodymod.make_body(**body)), (0.05, 0.0))
+
+
 LIBRARY = [
+    # the fluid seam: forcings checked against the protocol and the body (issue 35)
+    (lambda: sim(fluid=_current_for(radius=0.02), t_end=0.6), r"UniformCurrent: its drag was built for another body"),
+    (lambda: sim(fluid=_current_for(n_links=10), t_end=0.6), r"\(10 links, .*\(40 links"),
+    (lambda: sim(fluid=_NoParameters(), t_end=0.6), r"_NoParameters must define parameters\(body\)"),
+    (lambda: sim(fluid=_current_for(), viscosity=2e-3, t_end=0.6),
+     r"viscosity = 0\.002 would be ignored with fluid = UniformCurrent\(\.\.\.\) \(it brings its own forces\)"),
+    (lambda: sim(fluid=lambda x, y, vx, vy, phi, t: (0 * vx, 0 * vy), normal_coefficient=2.0, dt=1e-4, t_end=0.6),
+     r"normal_coefficient = 2\.0 would be ignored with fluid = function\(\.\.\.\)"),
+    (lambda: muscle_drive_module.PhaseChain(feedback_input="rate"),
+     r"feedback_input = 'rate' would be ignored with feedback = 'none'"),
+    (lambda: forcing.TaylorDragForcing("drag"), r"drag = 'drag' must be an anguilla.fluids.resistive.TaylorDrag"),
+    (lambda: forcing.ForceLaw(3), r"law = 3 must be callable"),
     # the simulator
     (lambda: sim(n_links=1), r"n_links = 1 is out of range"),
     (lambda: sim(n_links=40.5), r"n_links = 40\.5 must be an integer"),
@@ -297,8 +322,8 @@ API_CASES = {
         (lambda r, t, x, y: energetics.analyse(r, 1.5), r"periods = 1\.5 must be an integer"),
     ],
     "energetics.least_power": [
-        (lambda r, t, x, y: energetics.least_power("b", r.body_force, 0.1), r"body = 'b' must be an anguilla.rod.body.Body"),
-        (lambda r, t, x, y: energetics.least_power(r.body, r.body_force, "fast"), r"speed = 'fast' must be a real number"),
+        (lambda r, t, x, y: energetics.least_power("b", r.forcings, 0.1), r"body = 'b' must be an anguilla.rod.body.Body"),
+        (lambda r, t, x, y: energetics.least_power(r.body, r.forcings, "fast"), r"speed = 'fast' must be a real number"),
     ],
     "SimulationResult.shapes": [
         (lambda r, t, x, y: r.shapes("a"), r"times = 'a' must be a real number"),

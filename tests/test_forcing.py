@@ -1,4 +1,5 @@
 """Forcings (anguilla.fluids.forcing): compiled external forces summed by the stepper."""
+import numba
 import numpy as np
 import pytest
 
@@ -28,3 +29,66 @@ def test_the_reactive_model_in_a_current_is_refused():
                           hydrodynamics="resistive+reactive", n_links=10, t_end=0.1)
     with pytest.raises(ValueError, match=r"velocity = .* must be a pair"):
         forcing.UniformCurrent(resistive.TaylorDrag.for_body(body), (0.1, 0.0, 0.0))
+
+
+# --- the fluid seam: a forcing defined only here, through the protocol of anguilla.fluids.forcing ---
+
+@numba.njit(forcing.SIGNATURE)
+def _linear_kernel(t, x, y, vx, vy, sin_phi, cos_phi, phid, params, fx, fy, torque):
+    # a linear resistive drag, -h (c_t v_t t + c_n v_n n) on each link (no library code)
+    h, ct, cn = params[0], params[1], params[2]
+    for i in range(vx.shape[0]):
+        vt = cos_phi[i] * vx[i] + sin_phi[i] * vy[i]
+        vn = -sin_phi[i] * vx[i] + cos_phi[i] * vy[i]
+        fx[i] -= h * (ct * vt * cos_phi[i] - cn * vn * sin_phi[i])
+        fy[i] -= h * (ct * vt * sin_phi[i] + cn * vn * cos_phi[i])
+
+
+class _LinearDrag(forcing.Forcing):
+    """Resistive-force theory at zero Reynolds number: drag coefficients c_t, c_n per unit length (N s/m^2)."""
+
+    kernel = _linear_kernel
+
+    def __init__(self, tangential, normal):
+        self.tangential, self.normal = tangential, normal
+
+    def parameters(self, body):
+        return np.array([body.h, self.tangential, self.normal])
+
+    def link_forces(self, body, t, x, y, vx, vy, phi, phid):
+        c, s = np.cos(phi), np.sin(phi)
+        vt, vn = c * vx + s * vy, -s * vx + c * vy
+        return (-body.h * (self.tangential * vt * c - self.normal * vn * s),
+                -body.h * (self.tangential * vt * s + self.normal * vn * c), np.zeros_like(vx))
+
+
+def test_a_forcing_written_outside_the_library_runs_compiled_and_on_scipy_and_they_agree():
+    drag = _LinearDrag(0.5, 1.0)
+    with pytest.warns(anguilla.AccuracyWarning, match="shorter than one activation period"):
+        compiled = anguilla.simulate(fluid=drag, n_links=10, t_end=0.3, dt=1.0e-5)
+    with pytest.warns(anguilla.AccuracyWarning, match="shorter than one activation period"):
+        reference = anguilla.simulate(fluid=drag, n_links=10, t_end=0.3, method="BDF", rtol=1e-10, atol=1e-13)
+    assert compiled.steps["accepted"] > 0 and reference.steps is None  # the compiled loop, and scipy's
+    np.testing.assert_allclose(compiled.phi, reference.phi, rtol=0, atol=1e-6)  # rad
+    np.testing.assert_allclose(compiled.x1, reference.x1, rtol=0, atol=1e-6)  # m
+    np.testing.assert_allclose(compiled.y1, reference.y1, rtol=0, atol=1e-6)
+
+
+def test_a_forcing_written_outside_the_library_closes_the_energy_balance():
+    drag = _LinearDrag(0.5, 1.0)
+    run = anguilla.simulate(fluid=drag, n_links=20, t_end=1.0)
+    e = run.energetics()
+    # the power to the fluid is the protocol's default: -<link forces . velocities>
+    assert e.power_to_fluid > 0 and abs(e.balance_residual) < 1e-4
+    assert np.isnan(e.least_power)  # Taylor's least work belongs to Taylor's drag only
+    # with c_n = c_t the drag is isotropic and a slender body cannot propel itself (Gray & Hancock 1955)
+    still = anguilla.simulate(fluid=_LinearDrag(0.5, 0.5), n_links=20, t_end=1.0)
+    assert abs(still.mas) < 1e-6 < run.mas
+
+
+def test_the_protocols_worked_example_runs_as_printed(capsys):
+    doc = forcing.__doc__
+    code = doc[doc.index("::\n\n    import numba") + 3: doc.index("Units: SI throughout.")]
+    exec(compile("\n".join(line[4:] for line in code.splitlines()), "forcing-docstring-example", "exec"), {})
+    out = capsys.readouterr().out
+    assert out.startswith("MAS 0.") and "energy balance closes to" in out

@@ -43,7 +43,7 @@ def test_compiled_solver_with_added_mass_matches_the_augmented_system(n):
     off = -rng.uniform(size=n - 1) * body.inertia.mean() * 0.3
     rx, ry, rphi = rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-3, rng.normal(size=n) * 1e-6
     cx, cy = rng.normal(size=n - 1), rng.normal(size=n - 1)
-    ax, ay, aphi, _, _ = mechanics.solve_augmented(body, phi, w, off, rx, ry, rphi, cx, cy, added=links)
+    ax, ay, aphi, _, _ = mechanics.solve_augmented(body, phi, w, off, rx, ry, rphi, cx, cy, added_mass=links.mass_per_length)
     band = np.zeros((3 * n - 2, 2 * _kernels.BANDS_ADDED + 1))
     out = rphi.copy()
     ax1, ay1 = _kernels.reduced_solve_added(band, np.zeros(3 * n - 2), np.sin(phi), np.cos(phi), body.h,

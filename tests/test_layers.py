@@ -224,3 +224,17 @@ def test_the_step_and_the_prescribed_route_take_records():
     counts = {n.name: len(n.args.args) for n in tree.body if isinstance(n, ast.FunctionDef)}
     for name in ("run", "_sbdf_step", "run_prescribed", "_prescribed_accel"):
         assert counts[name] <= 12, (name, counts[name])
+
+
+FLUID_MODELS = {"TaylorDrag", "TaylorDragForcing", "ReactiveForcing", "UniformCurrent", "LinkModel", "ForceLaw"}
+
+
+@pytest.mark.parametrize("module", ["anguilla.rod.mechanics", "anguilla.simulator.routes", "anguilla.analysis.energetics"])
+def test_the_rod_the_routes_and_the_energetics_name_no_fluid_model(module):
+    # they know the fluid only through the forcing protocol (anguilla.fluids.forcing)
+    path = MODULES[module]
+    imported = _imports(path)[0]
+    assert not imported & {"anguilla.fluids.resistive", "anguilla.fluids.reactive"}, imported
+    names = {n.id for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Name)} | \
+        {n.attr for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Attribute)}
+    assert not names & FLUID_MODELS, names & FLUID_MODELS

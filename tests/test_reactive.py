@@ -135,7 +135,8 @@ def test_links_feel_the_added_mass_sideways_and_none_along_the_axis():
         def push(x, y, vx, vy, ph, t, d=direction):
             return np.full(12, force * d[0] / body.length), np.full(12, force * d[1] / body.length)
 
-        ax, ay, aphi = mechanics.accelerations(body, phi, np.zeros(12), 0.0, 0.0, np.zeros(11), push, reactive=links)
+        ax, ay, aphi = mechanics.accelerations(body, phi, np.zeros(12), 0.0, 0.0, np.zeros(11), push,
+                                               added_mass=links.mass_per_length)
         np.testing.assert_allclose([ax, ay], force / mass * direction, rtol=1e-12, atol=1e-15)
         np.testing.assert_allclose(aphi, 0.0, atol=1e-9)
 

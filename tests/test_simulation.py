@@ -75,7 +75,7 @@ def test_zero_mean_curvature_swims_straight_and_turns_are_symmetric():
     (dict(coarse_step=1e-3, dt=1e-3), r"coarse_step = 0\.001 is an option of the default"),
     (dict(coarse_step=1e-3, method="Radau"), r"coarse_step = 0\.001 is an option of method = 'sbdf2'"),
     (dict(method="euler"), r"method = 'euler'"),
-    (dict(fluid="water"), r"fluid = 'water' must be True, False or a force law"),
+    (dict(fluid="water"), r"fluid = 'water' must be True, False, a forcing .* or a force law"),
     (dict(softening=True, method="RK45"), r"softening = True is supported with method = 'sbdf2'"),
     (dict(muscle_arm=0.0), r"muscle_arm = 0\.0"),
     (dict(tolerance=0.5), r"tolerance = 0\.5 is out of range"),

@@ -83,11 +83,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from anguilla.fluids import resistive
+from anguilla.fluids import forcing
 from anguilla.analysis import kinematics
 from anguilla.rod import mechanics
-from anguilla.theory import taylor
-from anguilla.common import validation
 
 
 @dataclass(frozen=True)
@@ -131,23 +129,16 @@ def _trapezoid_mean(t, f):
     return np.tensordot(dt, 0.5 * (f[1:] + f[:-1]), axes=(0, 0)) / (t[-1] - t[0])
 
 
-def least_power(body, body_force, speed):
+def least_power(body, forcings, speed):
     """Least power (W) with which a travelling sine can drive Taylor's swimmer at ``speed`` (m/s).
 
     Taylor's least-work curve (Fig. 2, dashed) at K = C_N^2 R_V, R_V = 2 a rho_f V / mu, times
-    rho_f a C_N V^3 per unit length, times the body length; a is the length-mean drag radius.
-    NaN if there is no Taylor drag or the speed is not positive.
+    rho_f a C_N V^3 per unit length, times the body length; a is the length-mean drag radius:
+    :meth:`anguilla.fluids.forcing.TaylorDragForcing.least_power`. ``forcings``: a run's
+    (``result.forcings``), or one forcing. NaN if none of them is Taylor's drag or the speed is not
+    positive.
     """
-    if not hasattr(body, "length") or not hasattr(body, "a_nodes"):
-        raise ValueError(f"body = {body!r} must be an anguilla.rod.body.Body")
-    speed = validation.real("speed", speed, 0.0)  # a negative speed is no swimming speed (it gave NaN)
-    if not isinstance(body_force, resistive.TaylorDrag) or not speed > 0:
-        return float("nan")
-    rho, mu, cn = body_force.constants
-    a = float(np.mean(body_force.radius))
-    K = cn**2 * 2 * a * rho * speed / mu
-    curve = taylor.least_work_curve([K])
-    return float(curve.power[0] * rho * a * cn * speed**3 * body.length)
+    return forcing.least_power(body, forcings, speed)
 
 
 def analyse(result, periods=1):
@@ -180,25 +171,17 @@ def analyse(result, periods=1):
         warnings.warn(f"the body moves {np.linalg.norm(X[-1] - X[0]):.2g} m over the window (less than "
                       f"{kinematics.STATION_HOLDING:g} of its length): the cost of transport is NaN",
                       kinematics.KinematicsWarning, stacklevel=3)
-    law = result.body_force
-    if law is None:
-        p_fluid = np.zeros(len(t))
-    else:
-        forces = [law(x[i], y[i], vx[i], vy[i], phi[i], t[i]) for i in range(len(t))]
-        wx = np.array([f[0] for f in forces])
-        wy = np.array([f[1] for f in forces])
-        p_fluid = h * np.sum(vx * wx + vy * wy, axis=-1)
+    # the fluid's terms, summed over the run's forcings (anguilla.fluids.forcing: each says what it
+    # does to the body directly, what it stores in the fluid and what it sheds into a wake)
+    p_fluid, fluid_kinetic, p_wake = np.zeros(len(t)), np.zeros(len(t)), np.zeros(len(t))
+    for f in result.forcings:
+        p_fluid = p_fluid + f.power(body, t, x, y, vx, vy, phi, phid)
+        fluid_kinetic = fluid_kinetic + f.fluid_kinetic_energy(body, phi, phid, vx, vy)
+        p_wake = p_wake + f.wake_power(body, phi, phid, vx, vy)
     kinetic = 0.5 * np.sum(body.inertia * phid**2 + body.mass * (vx**2 + vy**2), axis=-1)
-    links = getattr(result, "reactive", None)
-    if links is None:
-        fluid_kinetic = np.zeros(len(t))
-        p_wake = np.zeros(len(t))
-    else:
-        fluid_kinetic = links.kinetic_energy(phi, phid, vx, vy)
-        p_wake = np.array([links.wake_power(phi[i], phid[i], vx[i], vy[i]) for i in range(len(t))])
     dT = float(fluid_kinetic[-1] - fluid_kinetic[0])
     power_to_fluid = -float(_trapezoid_mean(t, p_fluid)) + dT / duration - float(_trapezoid_mean(t, p_wake))
-    least = least_power(body, law, U)
+    least = least_power(body, result.forcings, U)
     if params.get("prescribed_shape") is not None:
         dK = float(kinetic[-1] - kinetic[0])
         active = power_to_fluid + dK / duration

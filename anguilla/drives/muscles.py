@@ -383,6 +383,9 @@ class PhaseChain:
             raise ValueError(f"gain = {gain!r} would be ignored with feedback = 'none': give feedback = "
                              "'directional' or 'magnitude'")
         self.response = validation.choice("response", response, PHASE_RESPONSES)
+        if self.feedback == "none" and self.feedback_input != "curvature":
+            raise ValueError(f"feedback_input = {feedback_input!r} would be ignored with feedback = 'none': give "
+                             "feedback = 'directional' or 'magnitude'")
         if self.feedback == "none" and self.response != "additive":
             raise ValueError(f"response = {response!r} would be ignored with feedback = 'none': give feedback = "
                              "'directional' or 'magnitude'")

@@ -119,7 +119,7 @@ def _index(n):
     return base, base + 1, base + 2, base[:-1] + 3, base[:-1] + 4
 
 
-def solve_augmented(body, phi, w_diag, w_off, rx, ry, rphi, cx, cy, added=None):
+def solve_augmented(body, phi, w_diag, w_off, rx, ry, rphi, cx, cy, added_mass=None):
     """Solve the banded system of (29)-(31) + differentiated (28) for accelerations and forces.
 
     Rows, for each link i: m_i a_x,i - f_i + f_{i-1} = rx_i; m_i a_y,i - g_i + g_{i-1} = ry_i;
@@ -128,10 +128,11 @@ def solve_augmented(body, phi, w_diag, w_off, rx, ry, rphi, cx, cy, added=None):
     a_x,i+1 - a_x,i + (h/2)(sin phi_i phidd_i + sin phi_{i+1} phidd_{i+1}) = cx_i and
     a_y,i+1 - a_y,i - (h/2)(cos phi_i phidd_i + cos phi_{i+1} phidd_{i+1}) = cy_i.
 
-    With ``added`` (an :class:`anguilla.fluids.reactive.LinkModel`) each link's translational mass
-    becomes m_i I + m_a h n_i n_i^T (added mass along its normal only) and W gains the added
-    rotary inertia m_a h^3 / 12: the reactive force's acceleration terms, inside the solve. The
-    2 x 2 block of a link couples its neighbouring unknowns (x, y), so the band is unchanged.
+    With ``added_mass`` (m_a, kg/m along each link's normal, (N,): a forcing's, e.g. the reactive
+    model's, anguilla.fluids.forcing) each link's translational mass becomes m_i I + m_a h n_i n_i^T
+    (added mass along its normal only) and W gains the added rotary inertia m_a h^3 / 12: the
+    forcing's acceleration terms, inside the solve. The 2 x 2 block of a link couples its
+    neighbouring unknowns (x, y), so the band is unchanged.
 
     Returns ax, ay, aphi (N each) and f, g (N-1 each).
     """
@@ -146,18 +147,18 @@ def solve_augmented(body, phi, w_diag, w_off, rx, ry, rphi, cx, cy, added=None):
 
     hs, hc = 0.5 * h * np.sin(phi), 0.5 * h * np.cos(phi)
     m = body.mass
-    if added is None:
+    if added_mass is None:
         put(ix, ix, m)
         put(iy, iy, m)
     else:
         # n = (-sin, cos): n n^T = [[sin^2, -sin cos], [-sin cos, cos^2]]
-        mn = added.normal_mass
+        mn = added_mass * h
         sn, cs = np.sin(phi), np.cos(phi)
         put(ix, ix, m + mn * sn * sn)
         put(iy, iy, m + mn * cs * cs)
         put(ix, iy, -mn * sn * cs)
         put(iy, ix, -mn * sn * cs)
-        w_diag = w_diag + added.rotary_inertia
+        w_diag = w_diag + added_mass * h**3 / 12.0
     put(ip, ip, w_diag)
     put(ip[:-1], ip[1:], w_off)
     put(ip[1:], ip[:-1], w_off)
@@ -205,7 +206,7 @@ def body_forces(body, phi, phid, vx1, vy1, body_force, t):
     return vx, vy, wx, wy
 
 
-def accelerations(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0, reactive=None):
+def accelerations(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0, link_forces=None, added_mass=None):
     """(x1dd, y1dd, phidd) of the free rod, from the banded augmented system.
 
     Parameters
@@ -219,21 +220,24 @@ def accelerations(body, phi, phid, vx1, vy1, kappa, body_force=None, t=0.0, reac
         Preferred curvature at the joints.
     body_force : callable, optional
         ``body_force(x, y, vx, vy, phi, t)`` -> (Wx, Wy) per unit length at the midpoints (N/m);
-        positions are not needed by Taylor's drag and are passed relative to link 1.
-    reactive : anguilla.fluids.reactive.LinkModel, optional
-        Lighthill's reactive forces: the added inertia in the solve, the velocity terms added
-        to the link forces and torques (beyond the paper).
+        positions are passed relative to link 1 (the paper's form, Sect. 3.3).
+    link_forces : (fx, fy, torque), optional
+        External forces (N) and torques about the midpoints (N m) on each link, (N,) each: the
+        forcings' (anguilla.fluids.forcing), added to the body force.
+    added_mass : ndarray (N,), optional
+        Added mass per length along each link's normal (kg/m), inside the solve
+        (:func:`solve_augmented`): a forcing's acceleration terms (the reactive model's, beyond the paper).
     """
     h = body.h
     vx, vy, wx, wy = body_forces(body, phi, phid, vx1, vy1, body_force, t)
     el, dm = joint_moments(body, phi, phid, kappa)
     cx, cy = constraint_rhs(h, phi, phid)
     rx, ry, rphi = h * wx, h * wy, moment_torques(el + dm)
-    if reactive is not None:
-        fx, fy, torque = reactive.forces(phi, phid, vx, vy)
+    if link_forces is not None:
+        fx, fy, torque = link_forces
         rx, ry, rphi = rx + fx, ry + fy, rphi + torque
     ax, ay, aphi, _, _ = solve_augmented(body, phi, body.inertia, np.zeros(body.n_links - 1),
-                                         rx, ry, rphi, cx, cy, added=reactive)
+                                         rx, ry, rphi, cx, cy, added_mass=added_mass)
     return ax[0], ay[0], aphi
 
 

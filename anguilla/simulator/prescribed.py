@@ -21,18 +21,27 @@ from __future__ import annotations
 import numpy as np
 
 from anguilla.rod import _kernels, mechanics
-from anguilla.fluids import resistive
+from anguilla.fluids import forcing as forcing_models
 from anguilla.shapes.profiles import Profile, SHAPES  # noqa: F401  (the shapes this route runs)
 
-def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample_every,
+def simulate_prescribed(body, profile, wave_speed, forcings, t_end, dt, sample_every,
                         com_velocity=(0.0, 0.0)):
     """Integrate (88)-(89) for the prescribed travelling shape; returns t, q, v arrays.
 
     q and v are the reduced coordinates (x1, y1, phi...) and rates of Appendix B, so that the
     result object is the same as for the free rod. The run starts with the mass centre at the
-    origin moving at ``com_velocity`` (m/s; default at rest). Taylor's drag or no fluid runs in
-    the compiled RK4 loop (anguilla.rod._kernels.run_prescribed); another force law in numpy.
+    origin moving at ``com_velocity`` (m/s; default at rest). ``forcings``: those of the run
+    (anguilla.fluids.forcing), each a force per unit length (:class:`~anguilla.fluids.forcing.PerLengthLaw`).
+    Taylor's drag alone or no fluid runs in the compiled RK4 loop (anguilla.rod._kernels.run_prescribed,
+    whose drag is Taylor's); another force law in numpy.
     """
+    laws = []
+    for forcing in forcings:
+        if not isinstance(forcing, forcing_models.PerLengthLaw):
+            raise ValueError(f"a prescribed shape takes forces per unit length (PerLengthLaw), not "
+                             f"{type(forcing).__name__}")
+        laws.append(forcing.law)
+    compiled = not forcings or (len(forcings) == 1 and isinstance(forcings[0], forcing_models.TaylorDragForcing))
     h = body.h
     m = body.mass
     M = m.sum()
@@ -40,20 +49,20 @@ def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample
     evaluate = profile.prepare(s)
     n_steps = int(round(t_end / dt))
     n_out = n_steps // sample_every + 1
-    if body_force is None or isinstance(body_force, resistive.TaylorDrag):
-        rho_f, mu, cn = body_force.constants if body_force is not None else (1.0e3, 1.0e-3, 1.0)
+    if compiled:
+        rho_f, mu, cn = forcings[0].drag.constants if forcings else (1.0e3, 1.0e-3, 1.0)
         g0, g1, g2 = profile.grid()
         t_out = np.zeros(n_out)
         X_out = np.zeros((n_out, 2))
         V_out = np.zeros((n_out, 2))
         rod = _kernels.PrescribedRod(float(h), np.asarray(m, float), np.asarray(body.a_nodes, float), s)
-        drag = _kernels.Drag(body_force is not None, float(rho_f), float(mu), float(cn))
+        drag = _kernels.Drag(bool(forcings), float(rho_f), float(mu), float(cn))
         shape = _kernels.TravellingShape(g0, g1, g2, float(profile.length), float(wave_speed))
         k = _kernels.run_prescribed(rod, drag, shape, dt, n_steps, sample_every, np.asarray(com_velocity, float),
                                     t_out, X_out, V_out)
         t_out, X_out, V_out = t_out[:k], X_out[:k], V_out[:k]
     else:
-        t_out, X_out, V_out = _rk4_numpy(body, evaluate, wave_speed, body_force, dt, n_steps,
+        t_out, X_out, V_out = _rk4_numpy(body, evaluate, wave_speed, _summed(laws), dt, n_steps,
                                          sample_every, com_velocity)
     # reduced coordinates at the samples
     q = np.zeros((len(t_out), body.n_links + 2))
@@ -68,6 +77,17 @@ def simulate_prescribed(body, profile, wave_speed, body_force, t_end, dt, sample
         v[j, :2] = V_out[j] + (vx[0] - vx @ m / M, vy[0] - vy @ m / M)
         v[j, 2:] = phid
     return t_out, q, v
+
+
+def _summed(laws):
+    """One force-per-length law, the sum of ``laws``."""
+    if len(laws) == 1:
+        return laws[0]
+
+    def law(x, y, vx, vy, phi, t):
+        parts = [f(x, y, vx, vy, phi, t) for f in laws]
+        return sum(p[0] for p in parts), sum(p[1] for p in parts)
+    return law
 
 
 def _rk4_numpy(body, evaluate, wave_speed, body_force, dt, n_steps, sample_every, com_velocity):

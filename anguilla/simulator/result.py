@@ -14,7 +14,7 @@ import numpy as np
 
 from anguilla.rod import body as bodymod
 from anguilla.analysis import energetics, kinematics
-from anguilla.fluids import reactive
+from anguilla.fluids import forcing, reactive
 from anguilla.rod import mechanics
 from anguilla.common import validation
 
@@ -57,7 +57,8 @@ class SimulationResult:
     phid: np.ndarray  #: angular rates, rad/s
     body: bodymod.Body
     curvature: object  #: the activation kappa(s, t)
-    body_force: object  #: the force law, or None
+    #: the forcings of the run, summed (anguilla.fluids.forcing; empty: the rod in vacuum)
+    forcings: tuple
     period: float  #: activation period T, s
     wave_speed: float  #: u, m/s
     parameters: dict = field(default_factory=dict)
@@ -68,12 +69,24 @@ class SimulationResult:
     #: with until_converged: True if the one-period speed settled to mas_tolerance, False if
     #: t_end came first; None when until_converged was not asked for
     converged: bool = None
-    #: the reactive link model of ``hydrodynamics="reactive"`` or "resistive+reactive", else None
-    reactive: object = None
     #: the actuation that drove the run (anguilla.drives.actuation), and its state at the samples
     #: (shape (len(t), n_state); empty for an open-loop drive)
     actuation: object = None
     actuation_state: np.ndarray = None
+
+    @property
+    def body_force(self):
+        """The force per unit length law(x, y, vx, vy, phi, t) -> (Wx, Wy) (N/m) of the run's forcing
+        that is one (Taylor's drag, a current, a user's law), or None."""
+        laws = [f.law for f in self.forcings if isinstance(f, forcing.PerLengthLaw)]
+        return laws[0] if laws else None
+
+    @property
+    def reactive(self):
+        """The reactive link model (anguilla.fluids.reactive.LinkModel) of ``hydrodynamics="reactive"``
+        or "resistive+reactive", else None."""
+        links = [f.links for f in self.forcings if isinstance(f, forcing.ReactiveForcing)]
+        return links[0] if links else None
 
     # --- kinematics ----------------------------------------------------------------------
     def midpoints(self):

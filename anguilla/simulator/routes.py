@@ -116,7 +116,7 @@ def _run_prescribed(su):
     drive, sampling, dt = su.drive, su.sampling, su.integration.dt
     sample_every = max(1, int(round(sampling.output_interval / dt)))
     u = drive.frequency * drive.profile.length
-    t, q, v = prescribed.simulate_prescribed(su.body, drive.profile, u, su.fluid.law, sampling.t_end, dt,
+    t, q, v = prescribed.simulate_prescribed(su.body, drive.profile, u, su.fluid.forcings, sampling.t_end, dt,
                                              sample_every, sampling.com_velocity)
     return su.result(t, q, v, complete=True, wave_speed=u)
 
@@ -124,21 +124,21 @@ def _run_periodic(su):
     """App. B.2: periodic ends, with a scipy method (DOP853 unless another was named)."""
     sampling, integration = su.sampling, su.integration
     method = "DOP853" if integration.method == "sbdf2" else integration.method
-    return _run_scipy(su.body, su.drive.curvature, su.fluid.law, sampling.q0, sampling.v0, sampling.t_end,
+    return _run_scipy(su.body, su.drive.curvature, su.fluid.forcings, sampling.q0, sampling.v0, sampling.t_end,
                       sampling.output_interval, method, integration.rtol, integration.atol, su.result,
                       periodic=True)
 
 def _run_scipy_method(su):
     """The reference path: a scipy ``solve_ivp`` method on the banded accelerations."""
     sampling, integration = su.sampling, su.integration
-    return _run_scipy(su.body, su.drive.curvature, su.fluid.law, sampling.q0, sampling.v0, sampling.t_end,
+    return _run_scipy(su.body, su.drive.curvature, su.fluid.forcings, sampling.q0, sampling.v0, sampling.t_end,
                       sampling.output_interval, integration.method, integration.rtol, integration.atol, su.result,
-                      links=su.fluid.reactive, actuation=su.drive.actuation)
+                      actuation=su.drive.actuation)
 
 def _run_user_law(su):
     """Fixed-step SBDF2 in Python for a user force law (the compiled loop cannot call it)."""
     sampling = su.sampling
-    return _run_python_fixed(su.body, su.drive.curvature, su.fluid.law, sampling.q0, sampling.v0, sampling.t_end,
+    return _run_python_fixed(su.body, su.drive.curvature, su.fluid.forcings, sampling.q0, sampling.v0, sampling.t_end,
                              su.integration.dt, sampling.output_interval, su.result)
 
 def _sbdf2_steps(su):
@@ -276,6 +276,16 @@ def _run_sbdf2(su):
                                   "it with an AccuracyWarning)", res)
         warnings.warn(message + ".", AccuracyWarning, stacklevel=3)  # at the caller of simulate
     return res
+
+def _per_length_law(forcings):
+    """The force per unit length law(x, y, vx, vy, phi, t) of the forcings, for the periodic rod (App. B.2)."""
+    if not forcings:
+        return None
+    if len(forcings) != 1 or not isinstance(forcings[0], forcing_models.PerLengthLaw):
+        raise ValueError("periodic ends take one forcing given as a force per unit length "
+                         f"(anguilla.fluids.forcing.PerLengthLaw), not {[type(f).__name__ for f in forcings]}")
+    return forcings[0].law
+
 
 #: simulate's runners, by the route its set-up chose
 ROUTES = {"sbdf2": _run_sbdf2, "python": _run_user_law, "scipy": _run_scipy_method,
@@ -523,8 +533,9 @@ class _Stepper:
                 "max_error_estimate": float(s[4]),
                 "mean_error_estimate": float(s[5] / s[0]) if s[0] else float("nan")}
 
-def _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval, make_result):
-    """Fixed-step SBDF2 in Python, for user force laws (which the compiled loop cannot call)."""
+def _run_python_fixed(body, curvature, forcings, q0, v0, t_end, dt, output_interval, make_result):
+    """Fixed-step SBDF2 in Python, for forcings without a kernel (which the compiled loop cannot call),
+    through their numpy twins (anguilla.fluids.forcing)."""
     kern = _kernels
     sample_every = int(round(output_interval / dt))
     if abs(sample_every * dt - output_interval) > 1e-9 * output_interval:
@@ -551,12 +562,12 @@ def _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval, 
         x, y = mechanics.positions(b.h, qs[0], qs[1], qs[2:])
         vx, vy = mechanics.velocities(b.h, vs[0], vs[1], qs[2:], vs[2:])
         t_new = (step + 1) * dt
-        wx, wy = law(x, y, vx, vy, qs[2:], t_new)
+        fx, fy, torque = forcing_models.total_link_forces(forcings, b, t_new, x, y, vx, vy, qs[2:], vs[2:])
         nvp = np.zeros(n)
         extrapolated = kern.Extrapolated(np.sin(qs[2:]), np.cos(qs[2:]), vs[2:].copy())
         history = kern.HistoryPart(float(hv[0]), float(hv[1]), hv[2:].copy(), hq[2:].copy())
         joints = kern.Joints(b.EI, b.delta, np.asarray(ev(t_new)[0], float))
-        forces = kern.LinkForces(b.h * np.asarray(wx, float), b.h * np.asarray(wy, float), np.zeros(n))
+        forces = kern.LinkForces(np.asarray(fx, float), np.asarray(fy, float), np.asarray(torque, float))
         nvx, nvy = kern._sbdf_step(rod_record, c, extrapolated, history, joints, forces, work, nvp)
         nv = np.concatenate([[nvx, nvy], nvp])
         nq = q + dt * nv if first else (4 * q - qp) / 3 + c * nv
@@ -575,18 +586,20 @@ def _run_python_fixed(body, curvature, law, q0, v0, t_end, dt, output_interval, 
                  "mean_error_estimate": float("nan")}
     return res
 
-def _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rtol, atol, make_result,
-               periodic=False, links=None, actuation=None):
+def _run_scipy(body, curvature, forcings, q0, v0, t_end, output_interval, method, rtol, atol, make_result,
+               periodic=False, actuation=None):
     """Reference path: solve_ivp on y = (q, v[, actuation state]), accelerations from the banded system.
 
     A closed-loop ``actuation`` is evaluated at the exact state (its kernel called from Python),
-    the independent check of the compiled loop's extrapolated treatment of it.
+    the independent check of the compiled loop's extrapolated treatment of it. The forcings act
+    through their numpy twins and added masses (anguilla.fluids.forcing); with periodic ends
+    (App. B.2) through a force per unit length.
     """
     n = body.n_links
     joints = body.h * np.arange(1, n + 1) if periodic else body.s_joints
     ev = curvature.prepare(joints)
-    accel = mechanics.accelerations_periodic if periodic else mechanics.accelerations
-    extra = {} if links is None else {"reactive": links}
+    added_mass = forcing_models.total_added_mass(forcings, body)
+    periodic_law = _per_length_law(forcings) if periodic else None
     closed = actuation is not None and actuation.closed_loop
     ns = actuation.state_size(body) if closed else 0
     if closed:
@@ -603,7 +616,17 @@ def _run_scipy(body, curvature, law, q0, v0, t_end, output_interval, method, rto
             kappa = pref
         else:
             kappa = ev(t)[0]
-        ax, ay, aphi = accel(body, q[2:], v[2:], v[0], v[1], kappa, law, t, **extra)
+        phi, phid = q[2:], v[2:]
+        if periodic:
+            ax, ay, aphi = mechanics.accelerations_periodic(body, phi, phid, v[0], v[1], kappa, periodic_law, t)
+        else:
+            link_forces = None
+            if forcings:
+                x, y_ = mechanics.positions(body.h, q[0], q[1], phi)
+                vx, vy = mechanics.velocities(body.h, v[0], v[1], phi, phid)
+                link_forces = forcing_models.total_link_forces(forcings, body, t, x, y_, vx, vy, phi, phid)
+            ax, ay, aphi = mechanics.accelerations(body, phi, phid, v[0], v[1], kappa, None, t,
+                                                   link_forces=link_forces, added_mass=added_mass)
         return np.concatenate([v, [ax, ay], aphi, srate if closed else []])
 
     t_eval = np.arange(0.0, t_end + 0.5 * output_interval, output_interval)

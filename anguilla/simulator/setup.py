@@ -152,12 +152,16 @@ APPLIES_ONLY_WITH = (
      "applies to softening = True (the muscles' arm in the softening term (59)); it would be ignored without it"),
     ("mas_tolerance", 1.0e-4, lambda a: not a["until_converged"],
      "applies to until_converged = True (when to stop); it would be ignored without it"),
-    ("viscosity", 1.0e-3, lambda a: a["fluid"] is False or a["fluid"] is None,
-     "would be ignored with fluid = {fluid!r} (no fluid): it applies to Taylor's drag and the reactive forces"),
-    ("fluid_density", 1.0e3, lambda a: a["fluid"] is False or a["fluid"] is None,
-     "would be ignored with fluid = {fluid!r} (no fluid): it applies to Taylor's drag and the reactive forces"),
-    ("normal_coefficient", 1.0, lambda a: a["fluid"] is False or a["fluid"] is None,
-     "would be ignored with fluid = {fluid!r} (no fluid): it applies to Taylor's drag and the reactive forces"),
+    # Taylor's drag's constants apply to fluid = True; a forcing or a force law of the user's brings its own
+    # (issue 35: viscosity beside fluid=UniformCurrent(...) ran unchanged); the reactive forces beside a
+    # user's law still take the fluid's density
+    ("viscosity", 1.0e-3, lambda a: a["fluid"] is not True,
+     "would be ignored with fluid = {fluid_name} ({fluid_said}): it applies to fluid = True, Taylor's drag"),
+    ("fluid_density", 1.0e3,
+     lambda a: a["fluid"] is not True and not (callable(a["fluid"]) and a["hydrodynamics"] != "resistive"),
+     "would be ignored with fluid = {fluid_name} ({fluid_said}): it applies to Taylor's drag and the reactive forces"),
+    ("normal_coefficient", 1.0, lambda a: a["fluid"] is not True,
+     "would be ignored with fluid = {fluid_name} ({fluid_said}): it applies to fluid = True, Taylor's drag"),
 )
 #: the ranges the rows' values are checked in first: (low, high, low_open)
 _APPLIES_ONLY_RANGES = {"damping_coefficient": (0.0, None, False), "reference_modulus": (0.0, None, True),
@@ -168,8 +172,10 @@ _APPLIES_ONLY_RANGES = {"damping_coefficient": (0.0, None, False), "reference_mo
 
 def _refuse_ignored(arguments):
     """Refuse, naming it, any argument of :data:`APPLIES_ONLY_WITH` given where it would be ignored."""
-    activation = arguments["activation"]
-    context = dict(arguments, activation_name=activation if isinstance(activation, str) else type(activation).__name__)
+    activation, fluid = arguments["activation"], arguments["fluid"]
+    context = dict(arguments, activation_name=activation if isinstance(activation, str) else type(activation).__name__,
+                   fluid_name=repr(fluid) if fluid is None or isinstance(fluid, bool) else f"{type(fluid).__name__}(...)",
+                   fluid_said="no fluid" if fluid is None or fluid is False else "it brings its own forces")
     for name, default, ignored, reason in APPLIES_ONLY_WITH:
         low, high, low_open = _APPLIES_ONLY_RANGES[name]
         value = validation.real(name, arguments[name], low, high, low_open=low_open)
@@ -192,12 +198,14 @@ class Drive:
 
 @dataclass(frozen=True)
 class Fluid:
-    """What the fluid does: a numpy law for the reference paths and diagnostics, the compiled forcings."""
+    """What the fluid does: the forcings, summed (anguilla.fluids.forcing; none: the rod in vacuum)."""
 
-    law: object  #: law(x, y, vx, vy, phi, t) -> (Wx, Wy), N/m, or None (no resistive force)
-    forcings: tuple = ()  #: the compiled forcings, summed (anguilla.fluids.forcing)
-    reactive: object = None  #: the reactive link model (anguilla.fluids.reactive.LinkModel), or None
-    user_law: bool = False  #: the law is a user's Python callable (runs on the reference paths)
+    forcings: tuple = ()
+
+    @property
+    def user_law(self):
+        """True if a forcing has no kernel (a user's Python law): the run takes the reference routes."""
+        return any(not f.compiled for f in self.forcings)
 
 
 @dataclass(frozen=True)
@@ -251,10 +259,9 @@ class SetUp:
 
     def result(self, t, q, v, state=None, complete=True, wave_speed=None):
         return SimulationResult(t, q[:, 0], q[:, 1], q[:, 2:], v[:, 0], v[:, 1], v[:, 2:],
-                                self.body, self.drive.curvature, self.fluid.law, self.period,
+                                self.body, self.drive.curvature, self.fluid.forcings, self.period,
                                 self.drive.wave_speed if wave_speed is None else wave_speed,
-                                self.params, complete, reactive=self.fluid.reactive,
-                                actuation=self.drive.actuation,
+                                self.params, complete, actuation=self.drive.actuation,
                                 actuation_state=np.zeros((len(t), 0)) if state is None else state)
 
 
@@ -430,18 +437,23 @@ def _build_curvature(body, *, activation, amplitude, mean_curvature, wavelengths
 
 def _build_fluid(body, *, fluid, fluid_density, viscosity, normal_coefficient, hydrodynamics,
                  added_mass_coefficient, prescribed_shape, ends, softening, method):
-    """The fluid: the numpy law, the compiled forcings and the reactive link model (:class:`Fluid`)."""
+    """The fluid: the forcings of ``fluid`` and ``hydrodynamics`` (:class:`Fluid`).
+
+    fluid = True: Taylor's drag (the paper's), with ``hydrodynamics`` Lighthill's reactive forces beside
+    or instead of it; a Forcing (anguilla.fluids.forcing), e.g. a uniform current: itself; a callable
+    law(x, y, vx, vy, phi, t) -> (Wx, Wy): a :class:`anguilla.fluids.forcing.ForceLaw`; False or None: none.
+    """
     if fluid is True:
-        law = taylor_drag_law(body, fluid_density, viscosity, normal_coefficient)
+        drag = (forcing_models.TaylorDragForcing(taylor_drag_law(body, fluid_density, viscosity, normal_coefficient)),)
     elif fluid is False or fluid is None:
-        law = None
+        drag = ()
     elif isinstance(fluid, forcing_models.Forcing):
-        law = fluid  # a compiled forcing (anguilla.fluids.forcing), e.g. a uniform current
+        drag = (fluid,)  # a forcing of the user's or the library's, e.g. a uniform current
     elif callable(fluid):
-        law = fluid
+        drag = (forcing_models.ForceLaw(fluid),)
     else:
-        raise ValueError(f"fluid = {fluid!r} must be True, False or a force law "
-                         "law(x, y, vx, vy, phi, t) -> (Wx, Wy)")
+        raise ValueError(f"fluid = {fluid!r} must be True, False, a forcing (anguilla.fluids.forcing) or a force "
+                         "law law(x, y, vx, vy, phi, t) -> (Wx, Wy)")
     validation.choice("hydrodynamics", hydrodynamics, HYDRODYNAMICS)
     # a Python force law runs on the reference paths; a compiled forcing in the compiled loop
     user_law = callable(fluid) and not isinstance(fluid, forcing_models.Forcing)
@@ -455,33 +467,27 @@ def _build_fluid(body, *, fluid, fluid_density, viscosity, normal_coefficient, h
         raise ValueError(f"added_mass_coefficient = {added_mass_coefficient!r} applies to the reactive models: give "
                          "hydrodynamics = 'reactive' or 'resistive+reactive' (the resistive model, the default, has "
                          "no added mass)")
-    links = None
-    if hydrodynamics != "resistive":
-        if fluid is not True and not (user_law and hydrodynamics == "resistive+reactive"):
-            raise ValueError(f"hydrodynamics = {hydrodynamics!r} needs fluid = True (the water; "
-                             f"fluid = {fluid!r} given)")
-        for name, value, default in (("prescribed_shape", prescribed_shape, None), ("ends", ends, "free"),
-                                     ("softening", softening, False)):
-            if value != default:
-                raise ValueError(f"{name} = {value!r} cannot be used with hydrodynamics = "
-                                 f"{hydrodynamics!r}: the reactive model needs a free rod with free "
-                                 "ends (its thrust is the momentum shed at the tail)")
-        if method == "sbdf2" and user_law:
-            raise ValueError(f"hydrodynamics = {hydrodynamics!r} with a user force law runs on the "
-                             "reference path only: give a scipy method, e.g. method = 'Radau'")
-        rho_f = validation.real("fluid_density", fluid_density, 0.0, low_open=True)
-        links = reactive.LinkModel.for_body(body, rho_f, added_mass_coefficient)
-        if hydrodynamics == "reactive":
-            law = None
-    # the compiled forcings, summed in the loop: the drag (or the given one), then the reactive model
-    forcings = ()
-    if isinstance(law, fluid_models.TaylorDrag):
-        forcings += (forcing_models.TaylorDragForcing(law),)
-    elif isinstance(law, forcing_models.Forcing):
-        forcings += (law,)
-    if links is not None:
-        forcings += (forcing_models.ReactiveForcing(links),)
-    return Fluid(law=law, forcings=forcings, reactive=links, user_law=user_law)
+    for f in drag:
+        f.check(body)
+    if hydrodynamics == "resistive":
+        return Fluid(forcings=drag)
+    if fluid is not True and not (user_law and hydrodynamics == "resistive+reactive"):
+        raise ValueError(f"hydrodynamics = {hydrodynamics!r} needs fluid = True (the water; "
+                         f"fluid = {fluid!r} given)")
+    for name, value, default in (("prescribed_shape", prescribed_shape, None), ("ends", ends, "free"),
+                                 ("softening", softening, False)):
+        if value != default:
+            raise ValueError(f"{name} = {value!r} cannot be used with hydrodynamics = "
+                             f"{hydrodynamics!r}: the reactive model needs a free rod with free "
+                             "ends (its thrust is the momentum shed at the tail)")
+    if method == "sbdf2" and user_law:
+        raise ValueError(f"hydrodynamics = {hydrodynamics!r} with a user force law runs on the "
+                         "reference path only: give a scipy method, e.g. method = 'Radau'")
+    rho_f = validation.real("fluid_density", fluid_density, 0.0, low_open=True)
+    links = reactive.LinkModel.for_body(body, rho_f, added_mass_coefficient)
+    # summed in this order in the loop: the drag (or the user's law), then the reactive model
+    resistive_part = () if hydrodynamics == "reactive" else drag
+    return Fluid(forcings=resistive_part + (forcing_models.ReactiveForcing(links),))
 
 
 def _build_sampling(*, t_end, dt, output_interval, frequency, method, until_converged, prescribed_shape, fluid,

@@ -140,9 +140,12 @@ def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=4
         the energy diagnostics assume it off.
     muscle_arm : float
         alpha in (0, 1]: the muscle moment arm w = alpha b of (43), used by the softening.
-    fluid : bool or callable
-        True: Taylor's drag (9)-(11) at the link midpoints; False: no body force; a callable
-        ``law(x, y, vx, vy, phi, t) -> (Wx, Wy)`` (N/m per link) for another force law.
+    fluid : bool, Forcing or callable
+        True: Taylor's drag (9)-(11) at the link midpoints; False: no body force; a forcing
+        (:class:`anguilla.fluids.forcing.Forcing`: compiled, with its numpy twin and energy terms, e.g. a
+        :class:`~anguilla.fluids.forcing.UniformCurrent` or one of your own) runs in the compiled loop;
+        a callable ``law(x, y, vx, vy, phi, t) -> (Wx, Wy)`` (N/m per link) for another force law, on
+        the reference routes. The run's ``result.forcings`` hold what acted.
     fluid_density, viscosity, normal_coefficient
         rho_f (kg/m^3), mu (Pa s), C_N of Taylor's drag.
     hydrodynamics : {"resistive", "reactive", "resistive+reactive"}
