@@ -346,10 +346,11 @@ History = namedtuple("History", "t q v state n")
 #: The samples: the wanted times, and the times, q, v and actuation state written.
 Samples = namedtuple("Samples", "wanted t q v state")
 #: One SBDF step's inputs (see _sbdf_step): the geometry at the extrapolated state (sin and cos of the
-#: link angles, their rates), the history's reduced velocity (vx1, vy1, link rates) and angles, the joints'
-#: stiffness, damping and preferred curvature for this step, and the explicit forces and torques on the links.
+#: link angles, their rates), the history's reduced velocity and coordinates (vx1, vy1, link rates; x1, y1,
+#: angles), the joints' stiffness, damping and preferred curvature for this step, and the explicit forces and
+#: torques on the links. run builds them once, around its work arrays, which each step updates in place.
 Extrapolated = namedtuple("Extrapolated", "sin cos phid")
-HistoryPart = namedtuple("HistoryPart", "vx vy phid phi")
+HistoryPart = namedtuple("HistoryPart", "v q")
 Joints = namedtuple("Joints", "EI delta kappa")
 LinkForces = namedtuple("LinkForces", "fx fy torque")
 #: The prescribed-shape route (run_prescribed): the rod's links (h, m; masses, kg; drag radii and
@@ -377,7 +378,7 @@ def _sbdf_step(rod, c, extrapolated, history, joints, forces, work, out):
     """
     band, rhs, vx_nodes, vy_nodes, w_diag, w_off, rx, ry, zero = work
     sin_s, cos_s, vphis = extrapolated
-    hx, hy, hphi_v, hphi_q = history
+    hx, hy, hphi_v, hphi_q = history.v[0], history.v[1], history.v[2:], history.q[2:]
     EI, delta, kappa = joints
     fx, fy, tq = forces
     h = rod.h
@@ -560,6 +561,11 @@ def run(rod, forcings, actuation, scheme, history, samples, stats):
     kap = np.zeros(n - 1)
     d_kappa = np.zeros(n - 1)
     d_rate = np.zeros(n - 1)
+    # the step's records, around the work arrays above (each step updates them in place)
+    step_geometry = Extrapolated(sin_s, cos_s, phid_s)
+    step_history = HistoryPart(hv, hq)
+    step_joints = Joints(EIs, deltas, kap)
+    step_forces = LinkForces(fx, fy, tq)
     linear = False
     k = step
     n_samples = 0
@@ -649,8 +655,7 @@ def run(rod, forcings, actuation, scheme, history, samples, stats):
         else:
             for j in range(n - 1):
                 kap[j] = kappa[j]
-        nvx, nvy = _sbdf_step(rod, c, Extrapolated(sin_s, cos_s, phid_s), HistoryPart(hv[0], hv[1], hv[2:], hq[2:]),
-                              Joints(EIs, deltas, kap), LinkForces(fx, fy, tq), work, nphid)
+        nvx, nvy = _sbdf_step(rod, c, step_geometry, step_history, step_joints, step_forces, work, nphid)
         nv[0] = nvx
         nv[1] = nvy
         nv[2:] = nphid

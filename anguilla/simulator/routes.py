@@ -565,7 +565,7 @@ def _run_python_fixed(body, curvature, forcings, q0, v0, t_end, dt, output_inter
         fx, fy, torque = forcing_models.total_link_forces(forcings, b, t_new, x, y, vx, vy, qs[2:], vs[2:])
         nvp = np.zeros(n)
         extrapolated = kern.Extrapolated(np.sin(qs[2:]), np.cos(qs[2:]), vs[2:].copy())
-        history = kern.HistoryPart(float(hv[0]), float(hv[1]), hv[2:].copy(), hq[2:].copy())
+        history = kern.HistoryPart(np.ascontiguousarray(hv, float), np.ascontiguousarray(hq, float))
         joints = kern.Joints(b.EI, b.delta, np.asarray(ev(t_new)[0], float))
         forces = kern.LinkForces(np.asarray(fx, float), np.asarray(fy, float), np.asarray(torque, float))
         nvx, nvy = kern._sbdf_step(rod_record, c, extrapolated, history, joints, forces, work, nvp)
