@@ -55,6 +55,14 @@ class SplitModule(types.ModuleType):
         types.ModuleType.__init__(self, name, "Old path of " + ", ".join(m.__name__ for m in sources)
                                   + " (anguilla._aliases).")
         self.__dict__["_sources"] = tuple(sources)
+        # a star import takes every public name of every new place, as it took the old module's
+        names = []
+        for module in sources:
+            public = getattr(module, "__all__", None)
+            if public is None:
+                public = [n for n in vars(module) if not n.startswith("_")]
+            names.extend(n for n in public if n not in names)
+        self.__dict__["__all__"] = names
 
     def __getattr__(self, attr):
         for module in self.__dict__["_sources"]:

@@ -9,7 +9,7 @@ import os
 from pathlib import Path
 
 #: the checkout (or the installed copy's parent folder): the folder that holds anguilla/
-ROOT = Path(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = Path(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 #: the committed cached sweeps and published numbers
 DATA = ROOT / "data"
 #: the notebooks of the collection

@@ -32,6 +32,24 @@ class _NoParameters(forcing.Forcing):
     kernel = forcing.no_force_kernel  # a forcing that forgot parameters(body)
 
 
+class _NegativeMass(forcing.Forcing):
+    kernel = forcing.no_force_kernel
+
+    def parameters(self, body):
+        return np.zeros(0)
+
+    def added_mass(self, body):
+        return -np.ones(body.n_links)
+
+
+class _MassNoKernel(forcing.ForceLaw):
+    def __init__(self):
+        super().__init__(lambda x, y, vx, vy, phi, t: (0.0 * vx, 0.0 * vy))
+
+    def added_mass(self, body):
+        return np.ones(body.n_links)
+
+
 def _current_for(**body):
     return forcing.UniformCurrent(resistive.TaylorDrag.for_body(bodymod.make_body(**body)), (0.05, 0.0))
 
@@ -44,7 +62,12 @@ LIBRARY = [
     (lambda: sim(fluid=_current_for(), viscosity=2e-3, t_end=0.6),
      r"viscosity = 0\.002 would be ignored with fluid = UniformCurrent\(\.\.\.\) \(it brings its own forces\)"),
     (lambda: sim(fluid=lambda x, y, vx, vy, phi, t: (0 * vx, 0 * vy), normal_coefficient=2.0, dt=1e-4, t_end=0.6),
-     r"normal_coefficient = 2\.0 would be ignored with fluid = function\(\.\.\.\)"),
+     r"normal_coefficient = 2\.0 would be ignored with fluid = <lambda>\(\.\.\.\)"),
+    (lambda: sim(hydrodynamics="reactive", viscosity=2e-3, t_end=0.6),
+     r"viscosity = 0\.002 would be ignored with fluid = True \(Lighthill's reactive forces alone\)"),
+    (lambda: forcing.ReactiveForcing("x"), r"links = 'x' must be an anguilla.fluids.reactive.LinkModel"),
+    (lambda: sim(fluid=_NegativeMass(), t_end=0.6, method="Radau"), r"it has negative or non-finite values"),
+    (lambda: sim(fluid=_MassNoKernel(), dt=1e-3, t_end=0.6), r"runs on the scipy reference route only"),
     (lambda: muscle_drive_module.PhaseChain(feedback_input="rate"),
      r"feedback_input = 'rate' would be ignored with feedback = 'none'"),
     (lambda: forcing.TaylorDragForcing("drag"), r"drag = 'drag' must be an anguilla.fluids.resistive.TaylorDrag"),

@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 import anguilla
+from anguilla.analysis import energetics
 from anguilla.fluids import forcing, resistive
+from anguilla.rod import body as bodymod
 
 
 def test_a_uniform_current_carries_the_swimmer_galilean_invariance():
@@ -92,3 +94,33 @@ def test_the_protocols_worked_example_runs_as_printed(capsys):
     exec(compile("\n".join(line[4:] for line in code.splitlines()), "forcing-docstring-example", "exec"), {})
     out = capsys.readouterr().out
     assert out.startswith("MAS 0.") and "energy balance closes to" in out
+
+
+def test_a_force_law_runs_the_same_given_as_a_callable_or_as_a_forcing():
+    body = bodymod.make_body(n_links=12)
+    drag = resistive.TaylorDrag.for_body(body)
+
+    def law(x, y, vx, vy, phi, t):
+        return drag(x, y, vx, vy, phi, t)
+
+    runs = [anguilla.simulate(n_links=12, t_end=0.6, dt=5e-4, fluid=f) for f in (law, forcing.ForceLaw(law))]
+    np.testing.assert_array_equal(runs[0].phi, runs[1].phi)
+    # Taylor's drag built by hand is the compiled forcing of fluid=True, checked against the body
+    mine, default = (anguilla.simulate(n_links=12, t_end=0.6, fluid=f) for f in (drag, True))
+    np.testing.assert_array_equal(mine.phi, default.phi)
+
+
+def test_least_power_takes_the_forcings_a_taylor_drag_or_none():
+    run = anguilla.simulate(n_links=12, t_end=0.6)
+    by_forcings = energetics.least_power(run.body, run.forcings, 0.1)
+    assert by_forcings > 0
+    assert energetics.least_power(run.body, resistive.TaylorDrag.for_body(run.body), 0.1) == by_forcings
+    assert np.isnan(energetics.least_power(run.body, None, 0.1))
+    with pytest.raises(ValueError, match="must be a run's forcings"):
+        energetics.least_power(run.body, "water", 0.1)
+
+
+def test_energy_rate_refuses_forcings_it_cannot_count():
+    run = anguilla.simulate(n_links=12, t_end=0.6, hydrodynamics="resistive+reactive")
+    with pytest.raises(ValueError, match="energy_rate counts forces per unit length only.*ReactiveForcing"):
+        run.energy_rate()

@@ -238,3 +238,10 @@ def test_the_rod_the_routes_and_the_energetics_name_no_fluid_model(module):
     names = {n.id for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Name)} | \
         {n.attr for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Attribute)}
     assert not names & FLUID_MODELS, names & FLUID_MODELS
+
+
+def test_star_imports_of_old_names_give_the_old_modules_names():
+    code = ("from anguilla.prescribed import *\nfrom anguilla.muscle_drive import *\nfrom anguilla.rod import *\n"
+            "names = dir()\nassert all(n in names for n in ('Profile', 'simulate_prescribed', 'muscle_work',"
+            " 'WilliamsMuscles', 'accelerations'))\nimport anguilla.rod\nassert 'positions' in dir(anguilla.rod)\n")
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=PACKAGE.parent)

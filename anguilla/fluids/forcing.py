@@ -4,8 +4,10 @@ A forcing is what the fluid (or anything else outside the body) does to the rod.
 one, Taylor's resistive drag (Sect. 2.2, (9)-(11)), :class:`TaylorDragForcing`; Lighthill's reactive
 (added-mass) model (:mod:`anguilla.fluids.reactive`), :class:`ReactiveForcing`, is a second; a uniform
 current, :class:`UniformCurrent`, a third; a user's Python force law, :class:`ForceLaw`, a fourth.
-Several forcings are summed. The simulator's set-up, its routes, the energetics and the result know
-forcings only through this protocol: none of them names a fluid model.
+Forcings are summed: ``simulate(hydrodynamics="resistive+reactive")`` runs Taylor's drag and the
+reactive model together. The rod's mechanics, the simulator's routes and the energetics know forcings
+only through this protocol and name no fluid model; the set-up builds the library's forcings from
+``simulate``'s arguments, and the result's ``body_force`` and ``reactive`` are views of its forcings.
 
 The protocol
 ------------
@@ -91,7 +93,7 @@ import numpy as np
 from numba import njit, types
 
 from anguilla.common import validation
-from anguilla.fluids import resistive
+from anguilla.fluids import reactive, resistive
 from anguilla.rod import _kernels
 from anguilla.theory import taylor
 
@@ -166,9 +168,12 @@ class Forcing(_kernels.CompiledPart):
         mass = self.added_mass(body)
         if mass is not None:
             mass = np.asarray(mass, dtype=float)
-            if mass.shape != (body.n_links,) or not np.all(np.isfinite(mass)) or np.any(mass < 0):
+            if mass.shape != (body.n_links,):
                 raise ValueError(f"{name}.added_mass(body) must be None or {body.n_links} finite numbers >= 0 "
                                  f"(kg/m, one per link), not shape {mass.shape}")
+            if not np.all(np.isfinite(mass)) or np.any(mass < 0):
+                raise ValueError(f"{name}.added_mass(body) must be None or {body.n_links} finite numbers >= 0 "
+                                 "(kg/m, one per link): it has negative or non-finite values")
 
 
 def total_link_forces(forcings, body, t, x, y, vx, vy, phi, phid):
@@ -197,8 +202,15 @@ def least_power(body, forcings, speed):
     if not hasattr(body, "length") or not hasattr(body, "a_nodes"):
         raise ValueError(f"body = {body!r} must be an anguilla.rod.body.Body")
     speed = validation.real("speed", speed, 0.0)  # a negative speed is no swimming speed (it gave NaN)
-    if isinstance(forcings, Forcing):
+    if forcings is None:
+        forcings = ()
+    elif isinstance(forcings, resistive.TaylorDrag):
+        forcings = (TaylorDragForcing(forcings),)  # Taylor's drag law itself, as before the forcings carried it
+    elif isinstance(forcings, Forcing):
         forcings = (forcings,)
+    elif not (isinstance(forcings, (tuple, list)) and all(isinstance(f, Forcing) for f in forcings)):
+        raise ValueError(f"forcings = {forcings!r} must be a run's forcings (result.forcings), one Forcing, "
+                         "a TaylorDrag or None")
     if not speed > 0:
         return float("nan")
     values = [v for v in (f.least_power(body, speed) for f in forcings) if np.isfinite(v)]
@@ -362,6 +374,9 @@ class ReactiveForcing(Forcing):
     kernel = reactive_kernel
 
     def __init__(self, links):
+        if not isinstance(links, reactive.LinkModel):
+            raise ValueError(f"links = {links!r} must be an anguilla.fluids.reactive.LinkModel "
+                             "(e.g. LinkModel.for_body(body))")
         self.links = links
 
     def parameters(self, body):

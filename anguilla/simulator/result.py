@@ -381,13 +381,16 @@ class SimulationResult:
         x, y = self.midpoints()
         vx, vy = self.midpoint_velocities()
         kappa, kappa_t = self.preferred_curvature()
-        if self.body_force is None:
-            wx = wy = np.zeros_like(vx)
-        else:
-            w = [self.body_force(x[i], y[i], vx[i], vy[i], self.phi[i], self.t[i])
-                 for i in range(len(self.t))]
-            wx = np.array([a for a, _ in w])
-            wy = np.array([b for _, b in w])
+        others = [type(f).__name__ for f in self.forcings if not isinstance(f, forcing.PerLengthLaw)]
+        if others:
+            # (35)/(55) count forces per unit length at the midpoints; torques and added masses are not in them
+            raise ValueError(f"energy_rate counts forces per unit length only, and this run's forcings include "
+                             f"{', '.join(others)}: use result.energetics() for its energy balance")
+        wx = wy = np.zeros_like(vx)
+        for f in self.forcings:
+            w = [f.law(x[i], y[i], vx[i], vy[i], self.phi[i], self.t[i]) for i in range(len(self.t))]
+            wx = wx + np.array([a for a, _ in w])
+            wy = wy + np.array([b for _, b in w])
         return mechanics.energy_rate(self.body, self.phi, self.phid, vx, vy, kappa, kappa_t, wx, wy)
 
     def angular_momentum(self):

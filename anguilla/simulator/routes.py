@@ -592,8 +592,9 @@ def _run_scipy(body, curvature, forcings, q0, v0, t_end, output_interval, method
 
     A closed-loop ``actuation`` is evaluated at the exact state (its kernel called from Python),
     the independent check of the compiled loop's extrapolated treatment of it. The forcings act
-    through their numpy twins and added masses (anguilla.fluids.forcing); with periodic ends
-    (App. B.2) through a force per unit length.
+    through their numpy twins and added masses (anguilla.fluids.forcing), at the links' absolute
+    positions as in the compiled and the Python routes (a force law was given positions relative to
+    link 1 here before the forcings' seam); with periodic ends (App. B.2) through a force per unit length.
     """
     n = body.n_links
     joints = body.h * np.arange(1, n + 1) if periodic else body.s_joints

@@ -46,7 +46,8 @@ def taylor_drag_law(body, fluid_density=1.0e3, viscosity=1.0e-3, normal_coeffici
     """Taylor's drag (9)-(11) at the link midpoints as a body-force law (x, y, vx, vy, phi, t).
 
     A :class:`anguilla.fluids.resistive.TaylorDrag` (see :mod:`anguilla.fluids.resistive` for the interface of force
-    laws): the compiled kernel recognises it by its type.
+    laws); ``simulate(fluid=...)`` runs it in the compiled loop as a
+    :class:`anguilla.fluids.forcing.TaylorDragForcing`.
     """
     return fluid_models.TaylorDrag.for_body(body, fluid_density, viscosity, normal_coefficient)
 
@@ -90,14 +91,21 @@ def _provenance(value):
         return [_provenance(v) for v in value]
     return f"<{type(value).__name__}>"
 
-def _check_force_law(law, body, q0, v0):
-    """A user's force law is called once at the initial state: it must return two finite arrays of one
-    value per link (a law returning 'a' failed inside the unpacking, one returning NaN was reported as
-    a too-large time step)."""
+def _check_force_law(forcings, law, body, q0, v0):
+    """A user's forcings without a kernel (a Python force law) are called once at the initial state: each must
+    return finite forces, one value per link (a law returning 'a' failed inside the unpacking, one
+    returning NaN was reported as a too-large time step). ``law``: simulate's ``fluid``, for the message."""
     phi, phid = q0[2:], v0[2:]
+    x, y = mechanics.positions(body.h, q0[0], q0[1], phi)
+    vx, vy = mechanics.velocities(body.h, v0[0], v0[1], phi, phid)
     try:
-        out = mechanics.body_forces(body, phi, phid, v0[0], v0[1], law, 0.0)[2:]
-        # one number per link, or one for all (broadcast, as the integrators use it)
+        out = [np.zeros(body.n_links), np.zeros(body.n_links)]
+        for f in forcings:
+            if not f.compiled:
+                fx, fy, _ = f.link_forces(body, 0.0, x, y, vx, vy, phi, phid)
+                # one number per link, or one for all (broadcast, as the integrators use it)
+                out = [out[0] + np.broadcast_to(np.asarray(fx, float), (body.n_links,)),
+                       out[1] + np.broadcast_to(np.asarray(fy, float), (body.n_links,))]
         wx, wy = (np.broadcast_to(np.asarray(w, float), (body.n_links,)) for w in out)
     except (TypeError, ValueError) as error:
         raise ValueError(f"fluid = {law!r}: a force law must return (Wx, Wy), two arrays of {body.n_links} "
@@ -155,12 +163,11 @@ APPLIES_ONLY_WITH = (
     # Taylor's drag's constants apply to fluid = True; a forcing or a force law of the user's brings its own
     # (issue 35: viscosity beside fluid=UniformCurrent(...) ran unchanged); the reactive forces beside a
     # user's law still take the fluid's density
-    ("viscosity", 1.0e-3, lambda a: a["fluid"] is not True,
+    ("viscosity", 1.0e-3, lambda a: a["fluid"] is not True or a["hydrodynamics"] == "reactive",
      "would be ignored with fluid = {fluid_name} ({fluid_said}): it applies to fluid = True, Taylor's drag"),
-    ("fluid_density", 1.0e3,
-     lambda a: a["fluid"] is not True and not (callable(a["fluid"]) and a["hydrodynamics"] != "resistive"),
+    ("fluid_density", 1.0e3, lambda a: a["fluid"] is not True and a["hydrodynamics"] == "resistive",
      "would be ignored with fluid = {fluid_name} ({fluid_said}): it applies to Taylor's drag and the reactive forces"),
-    ("normal_coefficient", 1.0, lambda a: a["fluid"] is not True,
+    ("normal_coefficient", 1.0, lambda a: a["fluid"] is not True or a["hydrodynamics"] == "reactive",
      "would be ignored with fluid = {fluid_name} ({fluid_said}): it applies to fluid = True, Taylor's drag"),
 )
 #: the ranges the rows' values are checked in first: (low, high, low_open)
@@ -174,8 +181,10 @@ def _refuse_ignored(arguments):
     """Refuse, naming it, any argument of :data:`APPLIES_ONLY_WITH` given where it would be ignored."""
     activation, fluid = arguments["activation"], arguments["fluid"]
     context = dict(arguments, activation_name=activation if isinstance(activation, str) else type(activation).__name__,
-                   fluid_name=repr(fluid) if fluid is None or isinstance(fluid, bool) else f"{type(fluid).__name__}(...)",
-                   fluid_said="no fluid" if fluid is None or fluid is False else "it brings its own forces")
+                   fluid_name=(repr(fluid) if fluid is None or isinstance(fluid, bool) else
+                               f"{getattr(fluid, '__name__', type(fluid).__name__)}(...)"),
+                   fluid_said=("no fluid" if fluid is None or fluid is False else
+                               "Lighthill's reactive forces alone" if fluid is True else "it brings its own forces"))
     for name, default, ignored, reason in APPLIES_ONLY_WITH:
         low, high, low_open = _APPLIES_ONLY_RANGES[name]
         value = validation.real(name, arguments[name], low, high, low_open=low_open)
@@ -338,7 +347,7 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
     if prescribed_shape is None:
         _check_resolution(body, curvature, frequency, allow_unreliable)
     if fluid_.user_law and prescribed_shape is None:
-        _check_force_law(fluid, body, q0, v0)
+        _check_force_law(fluid_.forcings, fluid, body, q0, v0)
     params = {name: _provenance(value) for name, value in provenance.items()}
     params.update(frequency=frequency, dt=dt, rtol=rtol, atol=atol, scheme=scheme, tolerance=tolerance,
                   max_step=max_step if scheme == "adaptive" else None)
@@ -352,7 +361,7 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
         if abs(max(1, round(output_interval / dt)) * dt - output_interval) > 1e-9 * output_interval:
             raise ValueError(f"output_interval = {output_interval!r} must be a multiple of dt = {dt!r}")
     route = _route(body, prescribed_shape=prescribed_shape, softening=softening, method=method, ends=ends,
-                   taper=taper, user_law=fluid_.user_law, dt=dt)
+                   taper=taper, user_law=fluid_.user_law, dt=dt, forcings=fluid_.forcings)
     actuation = actuation_models.as_actuation(curvature) if given_actuation is None else given_actuation
     _check_actuation_route(actuation, route, softening)
     # the kernel multiplies this softening fraction per unit |kappa| by |kappa| at every step
@@ -449,15 +458,17 @@ def _build_fluid(body, *, fluid, fluid_density, viscosity, normal_coefficient, h
         drag = ()
     elif isinstance(fluid, forcing_models.Forcing):
         drag = (fluid,)  # a forcing of the user's or the library's, e.g. a uniform current
+    elif isinstance(fluid, fluid_models.TaylorDrag):
+        drag = (forcing_models.TaylorDragForcing(fluid),)  # Taylor's drag built by hand: compiled, checked below
     elif callable(fluid):
         drag = (forcing_models.ForceLaw(fluid),)
     else:
         raise ValueError(f"fluid = {fluid!r} must be True, False, a forcing (anguilla.fluids.forcing) or a force "
                          "law law(x, y, vx, vy, phi, t) -> (Wx, Wy)")
     validation.choice("hydrodynamics", hydrodynamics, HYDRODYNAMICS)
-    # a Python force law runs on the reference paths; a compiled forcing in the compiled loop
-    user_law = callable(fluid) and not isinstance(fluid, forcing_models.Forcing)
-    if isinstance(fluid, forcing_models.Forcing) and hydrodynamics != "resistive":
+    # a forcing without a kernel (a Python force law) runs on the reference paths; a compiled one in the loop
+    user_law = any(not f.compiled for f in drag)
+    if drag and not user_law and fluid is not True and hydrodynamics != "resistive":
         raise ValueError(f"hydrodynamics = {hydrodynamics!r} is Lighthill's model in still water; "
                          f"it cannot be combined with fluid = {type(fluid).__name__}(...)")
     # checked whatever the model ('abc' ran with the resistive one), and refused where it would be
@@ -626,13 +637,13 @@ def _prescribed_start(initial_state):
     return tuple(com_velocity)
 
 
-def _route(body, *, prescribed_shape, softening, method, ends, taper, user_law, dt):
+def _route(body, *, prescribed_shape, softening, method, ends, taper, user_law, dt, forcings=()):
     """Which runner of :data:`anguilla.simulator.routes.ROUTES` integrates the run."""
     if prescribed_shape is not None:
         return "prescribed"
     if softening and (method != "sbdf2" or ends != "free" or user_law):
         raise ValueError("softening = True is supported with method = 'sbdf2', free ends and "
-                         "Taylor's drag or no fluid")
+                         "a compiled forcing (Taylor's drag, the default) or no fluid")
     if ends == "periodic":
         if taper != 0.0 or not body.uniform:
             raise ValueError(f"ends = 'periodic' needs a uniform rod; taper = {taper!r} must be 0")
@@ -643,6 +654,9 @@ def _route(body, *, prescribed_shape, softening, method, ends, taper, user_law, 
         if dt is None:
             raise ValueError("a user force law (fluid = callable) runs with a fixed step: give "
                              "dt (s), or a scipy method (method = 'Radau', ...)")
+        if forcing_models.total_added_mass(forcings, body) is not None:
+            raise ValueError("a forcing with an added mass and no kernel runs on the scipy reference route only "
+                             "(the fixed-step Python route has no added mass): give method = 'Radau', ...")
         return "python"
     return "sbdf2"
 
