@@ -14,6 +14,7 @@ import pytest
 import anguilla
 from anguilla.shapes import calcium, curvature
 from anguilla.drives import muscles as muscle_drive_module
+from anguilla.drives import williams as williams_module
 from anguilla.fluids import forcing, resistive
 from anguilla.rod import body
 from anguilla.rod import body as bodymod
@@ -68,6 +69,12 @@ LIBRARY = [
     (lambda: forcing.ReactiveForcing("x"), r"links = 'x' must be an anguilla.fluids.reactive.LinkModel"),
     (lambda: sim(fluid=_NegativeMass(), t_end=0.6, method="Radau"), r"it has negative or non-finite values"),
     (lambda: sim(fluid=_MassNoKernel(), dt=1e-3, t_end=0.6), r"runs on the scipy reference route only"),
+    (lambda: body.named_body(["american-eel"]), r"name = \['american-eel'\] is not a named body"),
+    (lambda: body.make_body(radius=0.2, length=0.2), r"radius = 0\.2 is out of range"),
+    (lambda: body.make_body(height=0.05, length=0.2), r"height = 0\.05 is out of range"),
+    (lambda: williams_module.WILLIAMS_2010.but(foo=1.0), r"foo: not parameters of the muscle; it has .*km1"),
+    (lambda: muscle_drive_module.BurstDrive(duty=0.01, edge=0.05), r"edge = 0\.05 is too wide for duty = 0\.01.*0\.55"),
+    (lambda: muscle_drive_module.PhaseChain(duty=0.02, edge=0.01), r"edge = 0\.01 is too wide for duty = 0\.02"),
     (lambda: muscle_drive_module.PhaseChain(feedback_input="rate"),
      r"feedback_input = 'rate' would be ignored with feedback = 'none'"),
     (lambda: forcing.TaylorDragForcing("drag"), r"drag = 'drag' must be an anguilla.fluids.resistive.TaylorDrag"),

@@ -67,6 +67,15 @@ MARGARIA_NEGATIVE_EFFICIENCY = -1.2
 _STATE = 5  #: state variables per muscle (l_s, v_s, Ca, Caf, m)
 
 
+
+def _check_edge(edge, duty):
+    """The bursts' smoothed edges must leave them a plateau: edge <= duty / 5 reaches 99 % of full
+    stimulation (0.5 (1 + tanh(duty / 2 edge))); BurstDrive(duty=0.01, edge=0.05) never passed 0.55."""
+    if edge > 0.2 * duty:
+        peak = 0.5 * (1.0 + np.tanh(0.5 * duty / edge))
+        raise ValueError(f"edge = {edge!r} is too wide for duty = {duty!r}: the bursts would reach only {peak:.2f} of "
+                         f"full stimulation; allowed up to duty / 5 = {0.2 * duty:.4g} cycles")
+
 class BurstDrive:
     """The prescribed motoneuron burst train: bursts travelling head to tail, left and right in antiphase.
 
@@ -97,6 +106,7 @@ class BurstDrive:
         self.duty = validation.real("duty", duty, 0.0, 0.5, low_open=True)
         self.phase = validation.real("phase", phase, -1.0e3, 1.0e3)
         self.edge = validation.real("edge", edge, 1.0e-4, 0.05)
+        _check_edge(self.edge, self.duty)
 
     def stimulus(self, s, t):
         """The stimulus in [0, 1] of the left and right muscles at s (m) and t (s)."""
@@ -379,6 +389,7 @@ class PhaseChain:
         self.feedback_input = validation.choice("feedback_input", feedback_input, FEEDBACK_INPUTS)
         self.gain = validation.real("gain", gain, -1.0e6, 1.0e6)
         self.edge = validation.real("edge", edge, 1.0e-4, 0.05)
+        _check_edge(self.edge, self.duty)
         if self.feedback == "none" and self.gain != 0.0:
             raise ValueError(f"gain = {gain!r} would be ignored with feedback = 'none': give feedback = "
                              "'directional' or 'magnitude'")

@@ -37,7 +37,7 @@ the data (|v_c| < 0.3 L0/s) the two differ only above v_c = 0.276 L0/s.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from numba import njit
@@ -87,6 +87,10 @@ class MuscleParameters:
 
     def but(self, **changes):
         """A copy with some parameters changed (e.g. ``km1=0``: no work-dependent deactivation)."""
+        names = [f.name for f in fields(self)]
+        unknown = sorted(set(changes) - set(names))
+        if unknown:
+            raise ValueError(f"{', '.join(unknown)}: not parameters of the muscle; it has {', '.join(names)}")
         return replace(self, **changes)
 
     def slowed(self, factor):

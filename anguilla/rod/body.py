@@ -77,6 +77,11 @@ class Body:
                 and (self.EI.size == 0 or np.ptp(self.EI) <= 1e-12 * self.EI.max()))
 
 
+#: the largest half-width (and half-height) of the rod's section, as a fraction of its length: a slender
+#: rod is at least five times as long as it is wide (the paper's is twenty times)
+MAX_RADIUS_FRACTION = 0.1
+
+
 def make_body(*, length=0.2, n_links=40, radius=0.01, height=None, taper=0.0, circular=True,
               density=1.0e3, youngs_modulus=0.7e6, damping_coefficient=DEFAULT_DAMPING_COEFFICIENT,
               damping=None):
@@ -107,8 +112,10 @@ def make_body(*, length=0.2, n_links=40, radius=0.01, height=None, taper=0.0, ci
     """
     length = validation.real("length", length, 0.0, low_open=True)
     n = validation.integer("n_links", n_links, 2, 100_000)
-    b0 = validation.real("radius", radius, 0.0, low_open=True)
-    a0 = b0 if height is None else validation.real("height", height, 0.0, low_open=True)
+    # the model is a slender rod (Taylor's drag on a long cylinder, Sect. 2.2; Lighthill's slender body):
+    # refused where the body is less than five times as long as it is wide (issue 35: radius = length ran)
+    b0 = validation.real("radius", radius, 0.0, MAX_RADIUS_FRACTION * length, low_open=True)
+    a0 = b0 if height is None else validation.real("height", height, 0.0, MAX_RADIUS_FRACTION * length, low_open=True)
     r = validation.real("taper", taper, 0.0, 1.0, high_open=True)
     circular = validation.boolean("circular", circular)
     rho = validation.real("density", density, 0.0, low_open=True)
@@ -298,7 +305,7 @@ def named_body(name, *, length=0.2, n_links=40, height_ratio=1.0, fin_depth=0.0,
     """
     from anguilla.common import published
 
-    if name not in NAMED_BODIES:
+    if not isinstance(name, str) or name not in NAMED_BODIES:
         raise ValueError(f"name = {name!r} is not a named body; choose one of {sorted(NAMED_BODIES)}")
     length = validation.real("length", length, 0.0, low_open=True)
     ratio = validation.real("height_ratio", height_ratio, 0.0, 5.0, low_open=True)

@@ -79,11 +79,11 @@ def warm_up():
         # two forcings summed (the loop is compiled once per number of forcings), a closed loop
         simulate(n_links=4, t_end=0.01, hydrodynamics="resistive+reactive")
         simulate(n_links=4, t_end=0.01, activation=actuation_models.CurvatureFeedback(
-            act.SineCurvature(0.0025, 0.02), 100.0, 1.0), length=0.02)
+            act.SineCurvature(0.0025, 0.02), 100.0, 1.0), length=0.02, radius=0.001)
         # muscles on the rod (anguilla.drives.muscles): the paper's drive as ideal muscles, and lamprey muscles
         sine = act.SineCurvature(0.0025, 0.02)
-        simulate(n_links=4, t_end=0.01, length=0.02, activation=muscles.IdealMuscles(sine))
-        simulate(n_links=4, t_end=0.01, length=0.02,
+        simulate(n_links=4, t_end=0.01, length=0.02, radius=0.001, activation=muscles.IdealMuscles(sine))
+        simulate(n_links=4, t_end=0.01, length=0.02, radius=0.001,
                  activation=muscles.WilliamsMuscles(muscles.BurstDrive(wavelength=0.02)))
 
 def simulate(*, amplitude=0.025, length=0.2, radius=0.01, height=None, n_links=40,
