@@ -173,7 +173,10 @@ class Kinematics:
     def mean_flexion_lead(self, from_fraction=0.5):
         """The amplitude-weighted mean of ``flexion_lead`` (periods) over the points behind
         ``from_fraction`` of the body length (default the posterior half, where it is measured)."""
+        from_fraction = validation.real("from_fraction", from_fraction, 0.0, 1.0, high_open=True)
         back = self.position[1:-1] >= from_fraction * self.body_length
+        if not back.any():
+            raise ValueError(f"from_fraction = {from_fraction!r}: no interior point lies behind it")
         weights = self.amplitude_envelope[1:-1][back]
         return float(np.sum(weights * self.flexion_lead[back]) / np.sum(weights))
 
@@ -233,6 +236,9 @@ class Cycles:
 
     def mean_and_spread(self, name):
         """(mean, sample standard deviation) of a per-cycle quantity over the cycles (SD NaN for one cycle)."""
+        quantities = ("frequency", "tail_amplitude", "wavelength", "swimming_speed", "strouhal", "slip", "stride_length")
+        if name not in quantities:
+            raise ValueError(f"name = {name!r} is not a per-cycle quantity; choose one of {', '.join(quantities)}")
         values = np.asarray(getattr(self, name), float)
         if values.size == 0:
             return float("nan"), float("nan")

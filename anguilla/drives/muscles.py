@@ -610,6 +610,8 @@ def entrainment(chain, body, forcing_frequency, amplitude, region=(0.0, 1.0), t_
     if chain.feedback == "none":
         raise ValueError("chain has feedback = 'none': it cannot feel the imposed bending; give feedback = "
                          "'directional' or 'magnitude' with a gain")
+    if not hasattr(body, "s_joints") or not hasattr(body, "n_links"):
+        raise ValueError(f"body = {body!r} must be an anguilla.rod.body.Body (e.g. anguilla.rod.body.make_body())")
     forcing_frequency = validation.real("forcing_frequency", forcing_frequency, 0.0, 50.0, low_open=True)
     amplitude = validation.real("amplitude", amplitude, 0.0, 1.0e3)
     tolerance = validation.real("tolerance", tolerance, 0.0, 0.5, low_open=True)

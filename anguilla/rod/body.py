@@ -237,9 +237,18 @@ def finned_depth(height, width, depth):
     rho pi d^2; d >> a gives rho pi d^2. The simpler rho pi d^2 exceeds the round body's exact
     value by the factor 1 / (1 - x + x^2), x = a^2/d^2: by up to a third (at d = sqrt(2) a).
     """
-    a = np.asarray(height, float)
-    b = np.asarray(width, float)
-    d = np.asarray(depth, float)
+    # checked (issue 35: a fin shallower than the body gave more than the finless depth, another shape NaN)
+    a = validation.real_array("height", height, 0.0, low_open=True)
+    b = validation.real_array("width", width, 0.0, low_open=True)
+    d = validation.real_array("depth", depth, 0.0, low_open=True)
+    try:
+        a, b, d = np.broadcast_arrays(a, b, d)
+    except ValueError:
+        raise ValueError(f"height, width and depth must have one shape (or broadcast to one), not {np.shape(a)}, "
+                         f"{np.shape(b)} and {np.shape(d)}") from None
+    if np.any(d < a * (1.0 - 1e-12)):
+        raise ValueError("depth must be at least the height (the fin's tip at or beyond the body's edge): "
+                         f"depth {float(np.min(d - a)):+.3g} m from it at its shallowest")
     R = 0.5 * (a + b)
     c2 = 0.25 * (a**2 - b**2)
     eta = 0.5 * (d + np.sqrt(d**2 - 4.0 * c2))
@@ -323,5 +332,6 @@ def named_body(name, *, length=0.2, n_links=40, height_ratio=1.0, fin_depth=0.0,
     # it counts where it reaches beyond the body's own half-height, with the finned section's added mass
     finned = (body.s_nodes >= start * length) & (fin * length > body.a_nodes)
     depth = body.a_nodes.copy()
-    depth[finned] = finned_depth(body.a_nodes[finned], body.b_nodes[finned], fin * length)
+    if finned.any():
+        depth[finned] = finned_depth(body.a_nodes[finned], body.b_nodes[finned], fin * length)
     return dataclasses.replace(body, depth_nodes=depth)
