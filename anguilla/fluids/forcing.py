@@ -236,6 +236,13 @@ class NoForcing(Forcing):
         return zero, zero, zero
 
 
+def _required(name, value, kind, example):
+    """``value`` if it is a ``kind``; else a ValueError naming the parameter and how to build one."""
+    if not isinstance(value, kind):
+        raise ValueError(f"{name} = {value!r} must be an {kind.__module__}.{kind.__qualname__} (e.g. {example})")
+    return value
+
+
 def _check_drag_fits(forcing, body):
     """A drag built for another body (another number of links, another radius) would be read past its
     end by the kernel, or give that body's drag: refused."""
@@ -279,10 +286,7 @@ class TaylorDragForcing(PerLengthLaw):
     kernel = taylor_drag_kernel
 
     def __init__(self, drag):
-        if not isinstance(drag, resistive.TaylorDrag):
-            raise ValueError(f"drag = {drag!r} must be an anguilla.fluids.resistive.TaylorDrag "
-                             "(e.g. TaylorDrag.for_body(body))")
-        self.drag = drag
+        self.drag = _required("drag", drag, resistive.TaylorDrag, "TaylorDrag.for_body(body)")
 
     def parameters(self, body):
         rho_f, mu, cn = self.drag.constants
@@ -327,10 +331,7 @@ class UniformCurrent(PerLengthLaw):
     kernel = current_kernel
 
     def __init__(self, drag, velocity):
-        if not isinstance(drag, resistive.TaylorDrag):
-            raise ValueError(f"drag = {drag!r} must be an anguilla.fluids.resistive.TaylorDrag "
-                             "(e.g. TaylorDrag.for_body(body))")
-        self.drag = drag
+        self.drag = _required("drag", drag, resistive.TaylorDrag, "TaylorDrag.for_body(body)")
         self.velocity = validation.real_array("velocity", velocity)
         if self.velocity.shape != (2,):
             raise ValueError(f"velocity = {velocity!r} must be a pair (U_x, U_y) in m/s")
@@ -374,10 +375,7 @@ class ReactiveForcing(Forcing):
     kernel = reactive_kernel
 
     def __init__(self, links):
-        if not isinstance(links, reactive.LinkModel):
-            raise ValueError(f"links = {links!r} must be an anguilla.fluids.reactive.LinkModel "
-                             "(e.g. LinkModel.for_body(body))")
-        self.links = links
+        self.links = _required("links", links, reactive.LinkModel, "LinkModel.for_body(body)")
 
     def parameters(self, body):
         return np.concatenate([[body.h], np.asarray(self.links.mass_per_length, float)])
