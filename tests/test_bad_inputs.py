@@ -516,6 +516,15 @@ API_CASES = {
         (lambda r, t, x, y: kinematics.mode_wavelength(np.arange(4), np.ones(4), 0.9, 0.2), r"start = 0\.9, end = 0\.2 hold no segment"),
         (lambda r, t, x, y: kinematics.mode_wavelength(np.arange(4), np.ones(4), -0.1), r"start = -0\.1 is out of range"),
     ],
+    "kinematics.level_crossings": [
+        (lambda r, t, x, y: kinematics.level_crossings(t, y[:-1]), r"values has shape"),
+        (lambda r, t, x, y: kinematics.level_crossings(t, y, level="zero"), r"level = 'zero'"),
+        (lambda r, t, x, y: kinematics.level_crossings(t, y, direction="up"), r"direction = 'up' is not one of"),
+    ],
+    "kinematics.crossing_wave_speed": [
+        (lambda r, t, x, y: kinematics.crossing_wave_speed(t, [0.1, 0.1], [[], []]), r"position must be strictly increasing"),
+        (lambda r, t, x, y: kinematics.crossing_wave_speed(t, [0.1, 0.2, 0.3], [[]]), r"crossings has 1 arrays"),
+    ],
     "kinematics.principal_axis_lateral": [
         (lambda r, t, x, y: kinematics.principal_axis_lateral(x, y[:, :-1]), r"x and y must be \(n_frames, n_points >= 3\) of one shape"),
         (lambda r, t, x, y: kinematics.principal_axis_lateral(x, "y"), r"y = 'y'"),

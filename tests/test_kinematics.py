@@ -474,3 +474,50 @@ def test_cycles_do_not_depend_on_where_the_samples_fall_and_holding_station_give
     assert np.isnan(h.strouhal) and np.all(np.isnan(h.cycles.strouhal)) and np.all(np.isnan(h.cycles.slip))
     with pytest.raises(ValueError, match=r"posterior_from = 0\.99 leaves no segment behind it"):
         kinematics.analyse(t, x, y, frequency=F, posterior_from=0.99)
+
+
+# --- waves tracked event by event (the EMG's onsets, the curvature's zero crossings) -------------
+
+def test_level_crossings_are_interpolated_between_samples():
+    t = np.linspace(0.0, 1.0, 101)
+    values = np.stack([t - 0.333, 0.5 - t, np.sin(2 * np.pi * 2 * t + 0.1)], axis=1)
+    rising = kinematics.level_crossings(t, values, 0.0, "rising")
+    falling = kinematics.level_crossings(t, values, 0.0, "falling")
+    both = kinematics.level_crossings(t, values, 0.0, "both")
+    assert rising[0] == pytest.approx([0.333], abs=1e-12) and falling[0].size == 0  # linear: exact
+    assert falling[1] == pytest.approx([0.5], abs=1e-12) and rising[1].size == 0
+    exact = np.arange(1, 5) / 4.0 - 0.1 / (4 * np.pi)  # sin(4 pi t + 0.1) = 0: rising at even n, falling at odd
+    assert both[2] == pytest.approx(exact, abs=2e-5)  # linear interpolation of a sine: O(dt^3) at a zero
+    assert rising[2] == pytest.approx(exact[1::2], abs=2e-5) and falling[2] == pytest.approx(exact[::2], abs=2e-5)
+
+
+def test_a_wave_of_any_shape_is_tracked_at_its_speed():
+    # u = g(f t - s / c f) for a periodic g that is far from a sine: its events move at c exactly, and
+    # each event is fitted separately (a wave that starts between samples)
+    f, c = 2.0, 0.31
+    t = np.arange(0.0, 2.0, 2e-4)
+    s = np.linspace(0.02, 0.18, 17)
+    theta = 2 * np.pi * (f * t[:, None] - f * s[None, :] / c)
+    u = np.tanh(4 * np.cos(theta)) + 0.4 * np.cos(2 * theta + 0.3)
+    speed, speeds = kinematics.crossing_wave_speed(t, s, kinematics.level_crossings(t, u, 0.0))
+    assert speeds.size >= 6 and speed == pytest.approx(c, rel=1e-6) and np.allclose(speeds, c, rtol=1e-5)
+    # an accelerating wave is reported per event; an event lost at one point is dropped, the others kept
+    crossings = kinematics.level_crossings(t, u, 0.0, "rising")
+    lost = np.argmin(np.abs(crossings[8] - crossings[0][1] - (s[8] - s[0]) / c))  # the 2nd event's, at s[8]
+    crossings[8] = np.delete(crossings[8], lost)
+    kept = kinematics.crossing_wave_speed(t, s, crossings)[1]
+    assert kept.size == kinematics.crossing_wave_speed(t, s, kinematics.level_crossings(t, u, 0.0, "rising"))[1].size - 1
+    # no events, or too few to set a following distance: NaN, not a guess
+    assert np.isnan(kinematics.crossing_wave_speed(t, s, [np.array([0.1])] * s.size)[0])
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: kinematics.level_crossings([0, 1], np.zeros((3, 2))), r"values has shape \(3, 2\)"),
+    (lambda: kinematics.level_crossings([0, 0], np.zeros((2, 2))), r"t must be strictly increasing"),
+    (lambda: kinematics.level_crossings([0, 1], np.zeros((2, 2)), direction="up"), r"direction = 'up'"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.2, 0.1], [[], []]), r"position must be strictly increasing"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.1, 0.2], [[]]), r"crossings has 1 arrays of event times: one per"),
+])
+def test_bad_crossing_input_is_a_clear_error(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()

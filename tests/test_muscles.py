@@ -72,6 +72,27 @@ def test_the_compiled_muscle_is_the_isolated_muscles_model():
     assert dpdv == pytest.approx((up - pc) / eps, rel=1e-5)
 
 
+def test_co_contraction_is_the_work_one_muscle_does_into_the_other():
+    # at each instant one muscle of a joint shortens at |v| as the other is stretched at |v|: the gross power
+    # P+ + |P-| less the net |P+ + P-| is twice min(F_L, F_R) |v|, the work done into the active antagonist;
+    # it is bounded by each muscle's own work, and ideal muscles (never both on) do none
+    drive = md.BurstDrive(frequency=2.0, wavelength=0.2, duty=0.45)
+    res = _quiet(t_end=2.0, n_links=12, activation=md.WilliamsMuscles(drive), youngs_modulus=0.05e6)
+    work = muscle_work.muscle_work(res, periods=1)
+    sl = res.last_periods(1)
+    h = res.body.h
+    left, right = res.actuation.forces(res.body, res.t[sl], res.actuation_state[sl],
+                                       np.diff(res.phi[sl], axis=1) / h, np.diff(res.phid[sl], axis=1) / h)
+    v = h * res.actuation.geometry(res.body)[1] * np.diff(res.phid[sl], axis=1) / h
+    net = np.trapezoid(np.abs((right - left) * v), res.t[sl], axis=0)
+    gross = work.positive.sum(axis=1) - work.negative.sum(axis=1)
+    assert np.allclose(work.antagonist, 0.5 * (gross - net), rtol=1e-9, atol=1e-12 * gross.max())
+    assert np.all(work.antagonist <= np.minimum(work.positive.sum(axis=1), -work.negative.sum(axis=1)) * (1 + 1e-9))
+    assert 0.05 < work.co_contraction_index < 1.0  # long bursts overlap their antagonist's
+    ideal = muscle_work.muscle_work(_quiet(activation=md.IdealMuscles(SINE), t_end=1.0, n_links=12), periods=1)
+    assert np.all(ideal.antagonist == 0.0) and ideal.co_contraction_index == 0.0
+
+
 def test_williams_muscles_swim_and_their_state_stays_physical():
     drive = md.BurstDrive(frequency=2.0, wavelength=0.2, duty=0.36)
     res = anguilla.simulate(t_end=3.0, activation=md.WilliamsMuscles(drive), youngs_modulus=0.2e6)
@@ -277,6 +298,13 @@ def test_phase_lags_reads_an_exact_travelling_wave(burst_run):
     expected = np.mod(s / lam_k - psi / (2 * np.pi) - (s / 0.2 - 0.18), 1.0)
     assert np.allclose(np.mod(lags.onset_to_peak_length - expected + 0.5, 1.0) - 0.5, 0.0, atol=1e-6)
     assert np.allclose(lags.curvature_amplitude, K, rtol=1e-9)
+    # the same speeds tracked event by event (onsets of both sides, zero crossings of the curvature), and the
+    # onset gradient of a wave of speed c: l f (1 / c_kappa - 1 / c_EMG) cycles per length
+    assert lags.emg_onset_speed == pytest.approx(f * 0.2, rel=1e-6)
+    assert lags.curvature_crossing_speed == pytest.approx(f * lam_k, rel=1e-6)
+    assert lags.event_speed_ratio == pytest.approx(0.2 / lam_k, rel=1e-6)
+    for events in (False, True):
+        assert lags.onset_gradient(0.2, f, events) == pytest.approx(0.2 * (1 / lam_k - 1 / 0.2), rel=1e-5)
     # the continuous lag: the same phases, no wrap inside the body, its mid-body value in [-0.5, 0.5)
     assert np.allclose(np.mod(lags.lag - lags.onset_to_peak_length + 0.5, 1.0) - 0.5, 0.0, atol=1e-12)
     assert np.all(np.abs(np.diff(lags.lag)) < 0.5) and -0.5 <= np.interp(0.1, s, lags.lag) < 0.5

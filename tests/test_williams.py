@@ -144,3 +144,31 @@ def test_recruitment_fills_the_slow_fibres_first():
         lm.recruited(t, length, bursts, drive=1.5)
     with pytest.raises(ValueError, match=r"factor = -2\.0 is out of range"):
         lm.WILLIAMS_2010.slowed(-2.0)
+
+
+# --- the isometric records of the same preparation: the model out of its fit (notebook 5.5, section 2) ---
+
+def test_twitch_times_of_a_closed_form_contraction():
+    # F = t e^(-t / tau): peak at tau, half of it where x e^(1 - x) = 1/2 (x = t / tau): 0.2319 and 2.6783
+    tau = 0.1
+    t = np.linspace(0.0, 2.0, 4001)
+    times = lm.twitch_times(t, t * np.exp(-t / tau))
+    assert times.peak == pytest.approx(tau * np.exp(-1.0), rel=1e-6)
+    assert times.time_to_peak == pytest.approx(tau, abs=5e-4)
+    assert times.half_rise == pytest.approx(0.231961 * tau, rel=1e-4)
+    assert times.half_relaxation == pytest.approx(2.678347 * tau, rel=1e-4)
+    with pytest.raises(ValueError, match="force must start and end below half its"):
+        lm.twitch_times(t, np.ones_like(t))
+    with pytest.raises(ValueError, match="one length"):
+        lm.twitch_times(t, t[:-1])
+
+
+def test_the_isometric_records_are_read_as_stored():
+    from anguilla.common import published
+    rec = published.isometric_twitches()
+    assert rec["t"].size == 201 and rec["t"][0] == 0.0 and rec["t"][-1] == 1.0
+    assert np.allclose(np.diff(rec["t"]), 0.005)
+    assert sorted(rec["force"]) == ["long", "middle", "short"]
+    peaks = {k: lm.twitch_times(rec["t"], f).peak for k, f in rec["force"].items()}
+    assert peaks == {"short": 0.708, "middle": 0.851, "long": 0.946}  # the file's own maxima
+    assert "states no licence" in rec["source"]

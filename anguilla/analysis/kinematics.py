@@ -841,6 +841,88 @@ def phase_speed(position, amplitudes, frequency):
     return 2 * np.pi * frequency / k if k != 0 else float("inf")
 
 
+def level_crossings(t, values, level=0.0, direction="both"):
+    """The times (s) at which each column of ``values`` crosses ``level``, linearly interpolated.
+
+    ``values`` is (len(t), n): one signal per point. ``direction`` is "rising", "falling" or
+    "both". Returns a list of n sorted arrays of crossing times. A sample exactly at the level
+    counts once, as the crossing into the side it moves to.
+    """
+    t = validation.real_array("t", t)
+    values = validation.real_array("values", values)
+    direction = validation.choice("direction", direction, ("rising", "falling", "both"))
+    if t.ndim != 1 or values.ndim != 2 or values.shape[0] != t.size or t.size < 2:
+        raise ValueError(f"values has shape {values.shape}: it must be (len(t), n) = ({t.size}, n), len(t) >= 2")
+    if not np.all(np.diff(t) > 0):
+        raise ValueError("t must be strictly increasing")
+    level = validation.real("level", level)
+    above = values >= level
+    out = []
+    for j in range(values.shape[1]):
+        change = np.flatnonzero(above[1:, j] != above[:-1, j])
+        if direction != "both":
+            up = above[change + 1, j]
+            change = change[up] if direction == "rising" else change[~up]
+        x0, x1 = values[change, j] - level, values[change + 1, j] - level
+        out.append(t[change] + (t[change + 1] - t[change]) * x0 / (x0 - x1))
+    return out
+
+
+def crossing_wave_speed(t, position, crossings):
+    """The speed (m/s) of a wave tracked by its events along the body: position regressed on time.
+
+    How experimentalists measure the speed of an EMG or a curvature wave (e.g. Tytell's
+    ``findactivationwave.m`` in tytell/neuromech finds the frame at which each activation burst
+    begins at every point of a simulated lamprey): each event (a burst's onset, a zero crossing of
+    the curvature) is followed from point to point along the body, its
+    times t_i at the positions s_i are fitted by the line s = a + c t, and the wave speed is the
+    mean slope c over the events followed along the whole of ``position``. Unlike
+    :func:`phase_speed`, which uses the fundamentals only, this sees the events' own timing: a
+    burst's onset moves with the onset, whatever its duration and shape.
+
+    Parameters
+    ----------
+    t : array (n_t,)
+        The sampled times (s); events are kept only if they lie within them at every point.
+    position : array (n,)
+        The points, strictly increasing (m).
+    crossings : list of n arrays
+        The event times at each point (:func:`level_crossings`).
+
+    Following: an event at one point continues to the nearest event in time at the next point,
+    if that is closer than a quarter of the median interval between events (at the first point);
+    an event not followed to the last point is dropped. Returns ``(speed, speeds)``: the mean slope
+    and the slope of each event followed (m/s; > 0 tailward); ``speed`` is NaN if none was followed
+    to the end.
+    """
+    t = validation.real_array("t", t)
+    position = validation.real_array("position", position)
+    if position.ndim != 1 or position.size < 2 or not np.all(np.diff(position) > 0):
+        raise ValueError("position must be strictly increasing points along the body (at least two)")
+    if len(crossings) != position.size:
+        raise ValueError(f"crossings has {len(crossings)} arrays of event times: one per position "
+                         f"({position.size}) is needed")
+    first = np.asarray(crossings[0], float)
+    if first.size < 2:
+        return float("nan"), np.zeros(0)
+    reach = 0.25 * float(np.median(np.diff(first)))
+    speeds = []
+    for start in first:
+        times = [start]
+        for events in crossings[1:]:
+            events = np.asarray(events, float)
+            if events.size == 0:
+                break
+            k = int(np.argmin(np.abs(events - times[-1])))
+            if abs(events[k] - times[-1]) >= reach:
+                break
+            times.append(events[k])
+        if len(times) == position.size:
+            speeds.append(np.polyfit(np.asarray(times), position, 1)[0])
+    speeds = np.asarray(speeds, float)
+    return (float(np.mean(speeds)) if speeds.size else float("nan")), speeds
+
+
 
 # --- complex orthogonal decomposition ------------------------------------------------------------
 

@@ -35,6 +35,8 @@ class MuscleWork:
     positive: np.ndarray  #: (N - 1, 2): work while shortening, left and right muscle, J per period (>= 0)
     negative: np.ndarray  #: (N - 1, 2): work while lengthening (stretched while active), J per period (<= 0)
     metabolic: float  #: the proxy sum W+ / 0.25 + |W-| / 1.2 over all muscles (Margaria 1968), J per period
+    #: (N - 1,): work one muscle of each joint does into the other, J per period (>= 0; see :func:`muscle_work`)
+    antagonist: np.ndarray = None
 
     @property
     def net(self):
@@ -49,6 +51,12 @@ class MuscleWork:
     def total_negative(self):
         return float(self.negative.sum())
 
+    @property
+    def co_contraction_index(self):
+        """The work done against the active antagonist over all the positive work (0: none; 1: all)."""
+        positive = self.total_positive
+        return float(self.antagonist.sum() / positive) if positive > 0 else float("nan")
+
 
 def muscle_work(result, periods=1):
     """Positive and negative work of every muscle over the last ``periods`` periods of a muscle run.
@@ -59,6 +67,12 @@ def muscle_work(result, periods=1):
     power h M_j kappa_t,j (:mod:`anguilla.analysis.energetics`, moment drives). The metabolic proxy weights
     positive work by 1/0.25 and negative work by 1/1.2, Margaria's (1968) efficiencies of human
     muscle (no lamprey values are known to us: a stated choice, not a measurement).
+
+    Co-contraction: while one muscle of a joint shortens, the other is stretched at the same speed
+    |v|; with forces F_s and F_l, min(F_s, F_l) |v| of the power is delivered by the one straight into
+    the other (the rest of the larger muscle's power goes to or comes from the body). Its integral,
+    ``antagonist``, is the work done against the active antagonist; over all the positive work it is
+    :attr:`MuscleWork.co_contraction_index` (a muscle's passive force, if any, counts as its force).
 
     Parameters
     ----------
@@ -85,7 +99,11 @@ def muscle_work(result, periods=1):
     positive = np.trapezoid(np.maximum(power, 0.0), t, axis=0) * per_period
     negative = np.trapezoid(np.minimum(power, 0.0), t, axis=0) * per_period
     metabolic = float(positive.sum() / MARGARIA_POSITIVE_EFFICIENCY + negative.sum() / MARGARIA_NEGATIVE_EFFICIENCY)
-    return MuscleWork(periods, (float(t[0]), float(t[-1])), body.s_joints.copy(), positive, negative, metabolic)
+    # pulling forces only: a muscle that pushed (it cannot) would not be an antagonist
+    into_other = np.minimum(np.maximum(left, 0.0), np.maximum(right, 0.0)) * np.abs(shortening)
+    antagonist = np.trapezoid(into_other, t, axis=0) * per_period
+    return MuscleWork(periods, (float(t[0]), float(t[-1])), body.s_joints.copy(), positive, negative, metabolic,
+                      antagonist)
 
 
 # --- the neuromechanical phase lag: activation wave against bending wave -------------------------
@@ -109,6 +127,10 @@ class PhaseLags:
     window: tuple  #: (s0, s1), m: where the wave speeds are measured
     emg_wave_speed: float  #: m/s, tailward: the activation wave's speed over ``window``
     curvature_wave_speed: float  #: m/s, tailward: the bending wave's speed over ``window``
+    #: m/s, tailward: the burst onsets' speed over ``window``, tracked event by event (both sides)
+    emg_onset_speed: float = float("nan")
+    #: m/s, tailward: the curvature's zero crossings' speed over ``window``, tracked event by event
+    curvature_crossing_speed: float = float("nan")
 
     @property
     def lag(self):
@@ -121,6 +143,23 @@ class PhaseLags:
     def speed_ratio(self):
         """The EMG wave's speed over the curvature wave's (> 1: the activation wave is the faster)."""
         return self.emg_wave_speed / self.curvature_wave_speed
+
+    @property
+    def event_speed_ratio(self):
+        """The same ratio from the events: burst onsets over the curvature's zero crossings."""
+        return self.emg_onset_speed / self.curvature_crossing_speed
+
+    def onset_gradient(self, length, frequency, events=False):
+        """d(onset to peak length)/d(s/l) in cycles per body length ``length`` (m), from the wave speeds.
+
+        A wave of speed c reaches s at f s / c cycles, so the phase from onset to peak length grows
+        along the body at l f (1 / c_curvature - 1 / c_EMG) cycles per length (``frequency`` f in Hz):
+        > 0 when the activation wave outruns the bending wave (mackerel's onsets about 0.44; issue 31).
+        ``events`` uses the event-tracked speeds instead of the fundamentals'.
+        """
+        emg, bend = ((self.emg_onset_speed, self.curvature_crossing_speed) if events
+                     else (self.emg_wave_speed, self.curvature_wave_speed))
+        return float(length * frequency * (1.0 / bend - 1.0 / emg))
 
 
 def phase_lags(result, periods=2, window=(0.2, 0.9)):
@@ -135,7 +174,12 @@ def phase_lags(result, periods=2, window=(0.2, 0.9)):
     measured over ``window`` (fractions of the body length; the ends are left out, where the free ends'
     boundary conditions bend the wave) with :func:`anguilla.analysis.kinematics.phase_speed`. McMillen, Williams
     & Holmes (2008) ask why the EMG wave of lampreys travels faster than the curvature wave
-    (``speed_ratio`` > 1).
+    (``speed_ratio`` > 1). The same speeds are also measured as experimentalists measure them, event by
+    event (:func:`anguilla.analysis.kinematics.crossing_wave_speed`): the burst onsets of both sides, and
+    the zero crossings of the curvature (its mean removed), each followed along ``window`` and its
+    position regressed on its time (``emg_onset_speed``, ``curvature_crossing_speed``,
+    ``event_speed_ratio``). For sinusoidal waves the two methods agree; where the bending wave is not
+    one, the events see its timing and the fundamentals its first harmonic.
 
     Parameters
     ----------
@@ -171,7 +215,16 @@ def phase_lags(result, periods=2, window=(0.2, 0.9)):
     centre = np.unwrap(-np.angle(z_burst)) / (2.0 * np.pi)
     peak = np.unwrap(-np.angle(z_kappa)) / (2.0 * np.pi)
     onset = centre - 0.5 * drive.duty
+    # the same waves tracked event by event: the stimulus rising through a half (each side's burst onset:
+    # the smoothed burst is above a half for exactly its duty) and the curvature's zero crossings
+    right = drive.stimulus(s[None, :], t[:, None])[1]
+    onsets = [np.sort(np.concatenate(pair)) for pair in
+              zip(kinematics.level_crossings(t, left[:, inside], 0.5, "rising"),
+                  kinematics.level_crossings(t, right[:, inside], 0.5, "rising"))]
+    zeros = kinematics.level_crossings(t, kappa[:, inside] - kappa[:, inside].mean(axis=0), 0.0, "both")
     return PhaseLags(s=s.copy(), onset=onset, peak_length=peak, onset_to_peak_length=np.mod(peak - onset, 1.0),
                      curvature_amplitude=np.abs(z_kappa), window=tuple(float(w) * body.length for w in window),
                      emg_wave_speed=kinematics.phase_speed(s[inside], z_burst[inside], f),
-                     curvature_wave_speed=kinematics.phase_speed(s[inside], z_kappa[inside], f))
+                     curvature_wave_speed=kinematics.phase_speed(s[inside], z_kappa[inside], f),
+                     emg_onset_speed=kinematics.crossing_wave_speed(t, s[inside], onsets)[0],
+                     curvature_crossing_speed=kinematics.crossing_wave_speed(t, s[inside], zeros)[0])

@@ -669,8 +669,12 @@ def lamprey_point(youngs_modulus=None, damping_law="paper", loss_tangent=None, s
     ``inertia_ratio``: :class:`anguilla.analysis.regime.Regime`); for open
     loop, the EMG/curvature wave-speed ratio and the onset-phase gradient (cycles per body length:
     the change along the body of the phase from burst onset to peak length) over each window of
-    :data:`LAG_WINDOWS` (suffixes ``_a``, ``_b``), NaN for a CPG; the muscles' |W-|/W+ over the
-    anterior and posterior halves; the complex orthogonal decomposition of the midline (mode 1's
+    :data:`LAG_WINDOWS` (suffixes ``_a``, ``_b``), NaN for a CPG, and both again from the waves' events
+    (``event_speed_ratio``: burst onsets over curvature zero crossings, each tracked along the window
+    and its position regressed on its time; ``event_onset_gradient`` = l f (1/c_kappa - 1/c_EMG) from
+    those speeds; :class:`anguilla.analysis.muscle_work.PhaseLags`); the muscles' |W-|/W+ over the
+    anterior and posterior halves and their co-contraction index (the work done against the active
+    antagonist over the positive work; :class:`anguilla.analysis.muscle_work.MuscleWork`); the complex orthogonal decomposition of the midline (mode 1's
     energy fraction, travelling index, wavelength over 0.3-0.95 L in body lengths, and its overlap with
     the immersed-boundary lamprey's mode at 1x or 10x, NaN at other viscosities); the energy balance's
     residual.
@@ -721,17 +725,20 @@ def lamprey_point(youngs_modulus=None, damping_law="paper", loss_tangent=None, s
            "curvature_posterior_1_m": float(np.mean(amp[(rel >= 0.75) & (rel <= 0.95)])),
            **_regime_fields(res, periods, f_motion, details=True),
            "work_ratio_anterior": _work_ratio(w, rel < 0.5), "work_ratio_posterior": _work_ratio(w, rel >= 0.5),
+           "co_contraction_index": w.co_contraction_index,
            "cod_energy_fraction": float(modes.energy_fraction[0]), "cod_travelling_index": modes.travelling_index(),
            "cod_wavelength_L": modes.wavelength(start=0.3, end=0.95) / res.body.length,
            "cod_ib_overlap": _ib_overlap(modes, viscosity_factor),
            "balance_residual": res.energetics(periods=periods).balance_residual}
     for suffix, window in zip(("_a", "_b"), LAG_WINDOWS):
+        names = [name + suffix for name in ("speed_ratio", "onset_gradient", "event_speed_ratio",
+                                            "event_onset_gradient")]
         if muscles.chain:
-            out["speed_ratio" + suffix] = out["onset_gradient" + suffix] = float("nan")
+            out.update(dict.fromkeys(names, float("nan")))
         else:
             lags = muscle_work.phase_lags(res, periods=periods, window=window)
-            out["speed_ratio" + suffix] = lags.speed_ratio
-            out["onset_gradient" + suffix] = _onset_gradient(lags, res.body.length, window)
+            out.update(zip(names, (lags.speed_ratio, _onset_gradient(lags, res.body.length, window),
+                                   lags.event_speed_ratio, lags.onset_gradient(res.body.length, frequency, True))))
     return out
 
 

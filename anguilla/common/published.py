@@ -174,3 +174,30 @@ def immersed_boundary_modes(viscosity):
     return {"s": points / points[-1], "shapes": shapes, "travelling_index": travelling,
             "wavelength": float(first["wavelength"]) / VISCOSITY_IB_LENGTH_CM,
             "winding_number": float(first["windingnum"]), "source": VISCOSITY_IB_CITATION}
+
+
+#: where the lamprey muscle's isometric records come from (notebook 5.5, section 2)
+ISOMETRIC_CITATION = ("Lamprey myotomal muscle, preparation S15 (the work-loop data's preparation), isometric records "
+                      "by T. L. Williams ('S15iso.dat' in the spreadsheet), MuscleData/isometric_data.csv of "
+                      "github.com/tytell/muscle (commit 7ae9fa4, 2013, 'Added raw muscle data from Thelma'); the "
+                      "repository states no licence, and the records state no lengths, stimulus or force unit")
+
+
+def isometric_twitches():
+    """The isometric force records of the lamprey muscle preparation S15, at three lengths.
+
+    ``data/literature/tytell-muscle-s15-isometric.csv``, unchanged from the repository (see
+    :data:`ISOMETRIC_CITATION`; old Mac line endings). 201 samples, 5 ms apart, of the force of the
+    muscle held at a "short", a "middle" and a "long" length. Not used in the fit of
+    :data:`anguilla.drives.williams.WILLIAMS_2010` (which was fitted to the work loops of
+    ``s15sines``), so a test of the model out of its fit. The file states neither the lengths,
+    nor the stimulus, nor the force's unit: its largest value is 0.946, read here as a fraction of
+    P0 (67 mN/mm^2), an assumption that the comparison must state. Returns a dict: ``t`` (s),
+    ``force`` ({"short", "middle", "long"}: arrays, as stored), ``source``.
+    """
+    p = LITERATURE_DIR / "tytell-muscle-s15-isometric.csv"
+    lines = [line for line in p.read_text().replace("\r\n", "\n").replace("\r", "\n").split("\n") if line.strip()]
+    rows = list(csv.reader(lines))
+    header, values = rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+    return {"t": values[:, 0], "force": {name: values[:, k] for k, name in enumerate(header) if k > 0},
+            "source": ISOMETRIC_CITATION}

@@ -46,7 +46,7 @@ from scipy import integrate
 from anguilla.common import validation
 
 __all__ = ["MuscleParameters", "WILLIAMS_2010", "SLOW_FIBRES", "SLOW_FIBRE_FACTOR", "isolated", "recruited",
-           "work_loop", "IsolatedRun", "WorkLoop",
+           "work_loop", "IsolatedRun", "WorkLoop", "TwitchTimes", "twitch_times",
            "REST_LENGTH_MM", "P0_MN_PER_MM2"]
 
 #: L0 and P0 of the lamprey preparation (tytell/muscle, test_muscle.m l. 11 and 21)
@@ -402,3 +402,37 @@ def work_loop(phase, *, cycles=2, frequency=1.0, amplitude=DATA_AMPLITUDE, mean_
     L, P = run.length[last], run.force[last]
     work = -float(np.trapezoid(P, L))
     return WorkLoop(phase, work, float(np.max(P)), run)
+
+
+@dataclass(frozen=True)
+class TwitchTimes:
+    """The time course of an isometric contraction, as physiologists summarise it (s; force as given)."""
+
+    peak: float  #: largest force
+    time_to_peak: float  #: s from the record's start to the largest force
+    half_rise: float  #: s from the start to the force's first reaching half its peak
+    half_relaxation: float  #: s from the start to its falling back below half its peak after it
+
+
+def twitch_times(t, force):
+    """Peak, time to peak and the half-rise and half-relaxation times of a sampled contraction.
+
+    The half-peak crossings are interpolated linearly between samples; the peak is the largest
+    sample. ``t`` (s, increasing) and ``force`` (any unit) are one-dimensional of one length; the
+    force must rise above half its peak after the start and fall below it before the end.
+    """
+    t = validation.real_array("t", t)
+    force = validation.real_array("force", force)
+    if t.ndim != 1 or force.shape != t.shape or t.size < 3 or np.any(np.diff(t) <= 0):
+        raise ValueError("t and force must be one-dimensional arrays of one length (>= 3), t increasing (s)")
+    k = int(np.argmax(force))
+    half = 0.5 * force[k]
+    if not force[k] > 0 or force[0] >= half or force[-1] >= half:
+        raise ValueError("force must start and end below half its (positive) peak: a whole contraction is needed")
+    up = int(np.flatnonzero(force[:k + 1] >= half)[0])  # first sample at or above half: force[up - 1] < half
+    down = k + int(np.flatnonzero(force[k:] < half)[0])  # first sample below half after the peak
+
+    def crossing(i):
+        return float(t[i - 1] + (t[i] - t[i - 1]) * (half - force[i - 1]) / (force[i] - force[i - 1]))
+
+    return TwitchTimes(float(force[k]), float(t[k]), crossing(up), crossing(down))
