@@ -132,6 +132,12 @@ def _add_simulate(sub):
     sim.add_argument("--gain", type=float, default=None,
                      help="feedback gain, either sign: rad/s per unit strain, or rad per unit strain rate "
                      "(default 0; needs --feedback directional or magnitude)")
+    sim.add_argument("--hold-amplitude", type=float, default=None, metavar="KAPPA",
+                     help="recruitment feedback: the share of the muscles recruited is set to hold the mid-body "
+                     "curvature amplitude at KAPPA, 1/m, as its sensor reads it (pi/2 times the mean |kappa|); the "
+                     "muscles start half recruited (anguilla.drives.muscles.Recruitment; lamprey-muscles and cpg only)")
+    sim.add_argument("--recruitment-gain", type=float, default=None,
+                     help="the recruitment feedback's gain, 1/s, either sign (default 5; needs --hold-amplitude)")
     sim.add_argument("--frequency", type=float, default=2.0, help="f, Hz (default 2)")
     sim.add_argument("--no-fluid", action="store_true", help="no body force")
     sim.add_argument("--hydrodynamics", default="resistive", choices=list(HYDRODYNAMICS),
@@ -421,7 +427,9 @@ def _drive(args):
                "--mean-curvature": (args.mean_curvature, "preferred-curvature"),
                "--duty": (args.duty, "lamprey-muscles or cpg"),
                "--feedback": (args.feedback, "cpg"), "--feedback-input": (args.feedback_input, "cpg"),
-               "--gain": (args.gain, "cpg")}
+               "--gain": (args.gain, "cpg"), "--hold-amplitude": (args.hold_amplitude, "lamprey-muscles or cpg")}
+    if args.recruitment_gain is not None and args.hold_amplitude is None:
+        raise ValueError(f"--recruitment-gain {args.recruitment_gain} would be ignored without --hold-amplitude")
     for name, (value, owner) in options.items():
         if value is not None and args.actuation not in owner.split(" or "):
             raise ValueError(f"{name} {value} would be ignored with --actuation {args.actuation}: it applies to "
@@ -436,11 +444,14 @@ def _drive(args):
     # one burst wave per body, as the paper's preferred curvature (wavelength l)
     length = validation.real("length", args.length, 0.0, 1.0e3, low_open=True)  # the burst wave's length too
     common = dict(frequency=args.frequency, wavelength=length, duty=0.36 if args.duty is None else args.duty)
+    recruitment = None
+    if args.hold_amplitude is not None:
+        recruitment = md.Recruitment(args.hold_amplitude, gain=5.0 if args.recruitment_gain is None else args.recruitment_gain)
     if args.actuation == "lamprey-muscles":
-        return {"activation": md.WilliamsMuscles(md.BurstDrive(**common))}
+        return {"activation": md.WilliamsMuscles(md.BurstDrive(**common), recruitment=recruitment)}
     return {"activation": md.WilliamsMuscles(md.PhaseChain(
         **common, feedback=args.feedback or "none", feedback_input=args.feedback_input or "curvature",
-        gain=0.0 if args.gain is None else args.gain))}
+        gain=0.0 if args.gain is None else args.gain), recruitment=recruitment)}
 
 
 def _cmd_kinematics(args):

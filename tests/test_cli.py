@@ -243,6 +243,12 @@ def test_simulate_command_takes_the_muscle_and_cpg_drives():
     out = _run("simulate", "--actuation", "lamprey-muscles", "--n-links", "10", "--t-end", "1.0")
     assert out.returncode == 0, out.stderr
     assert "drive: WilliamsMuscles (BurstDrive)" in out.stdout and "B = " not in out.stdout
+    # recruitment feedback: the same run as the library's
+    out = _run("simulate", "--actuation", "lamprey-muscles", "--hold-amplitude", "8", "--recruitment-gain", "3", *common)
+    assert out.returncode == 0, out.stderr
+    held = md.WilliamsMuscles(md.BurstDrive(frequency=2.0, wavelength=0.2), recruitment=md.Recruitment(8.0, gain=3.0))
+    res = anguilla.simulate(activation=held, n_links=10, t_end=1.0, youngs_modulus=2e5, scheme="extrapolated")
+    assert json.loads(out.stdout)["mas"] == res.mas
 
 
 def test_kinematics_command_reads_a_midline_table_as_the_library_does(tmp_path):

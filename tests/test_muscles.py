@@ -422,3 +422,62 @@ def test_the_section_geometry_is_the_half_ring_centroid():
     assert md_.section_geometry(0.0)[1] == pytest.approx(4 / (3 * np.pi), rel=1e-15)
     with pytest.raises(ValueError, match=r"core_fraction = 1\.0 is out of range"):
         md_.section_geometry(1.0)
+
+
+# --- recruitment: feedback on the muscles' force that holds the bending amplitude -----------------
+
+def _lamprey_muscles(recruitment=None):
+    from anguilla.rod import body as bodymod
+    body = bodymod.named_body("juvenile-sea-lamprey", n_links=12, youngs_modulus=0.02e6)
+    drive = md.BurstDrive(frequency=2.0, wavelength=body.length, duty=0.36)
+    return body, md.WilliamsMuscles(drive, area_fraction=0.35, arm=0.5, recruitment=recruitment)
+
+
+def _mid_reading(res, periods=1):
+    # what the sensor reads at mid-body: pi/2 times the mean |kappa| (the rectified mean of a sine is 2/pi of it)
+    sl = res.last_periods(periods)
+    kappa = np.diff(res.phi[sl], axis=1) / res.body.h
+    return 0.5 * np.pi * np.mean(np.abs(kappa[:, (res.body.n_links - 1) // 2]))
+
+
+def test_recruitment_held_at_its_start_is_the_run_without_it():
+    body, plain = _lamprey_muscles()
+    held = _lamprey_muscles(md.Recruitment(50.0, gain=0.0))[1]
+    a = _quiet(body=body, activation=plain, t_end=1.0)
+    b = _quiet(body=body, activation=held, t_end=1.0)
+    assert np.array_equal(a.phi, b.phi)  # r = r_0 exactly: the force factor is 1, the kernel skips it
+    assert np.all(held.force_factor(body, b.actuation_state) == 1.0)
+
+
+def test_recruitment_holds_the_amplitude_in_viscous_water_and_its_work_balances():
+    body, plain = _lamprey_muscles()
+    water = _quiet(body=body, activation=plain, t_end=5.0)
+    reference = _mid_reading(water)
+    thick = _quiet(body=body, activation=plain, t_end=5.0, viscosity=2.0e-2)
+    fed = _lamprey_muscles(md.Recruitment(reference, gain=5.0))[1]
+    held = _quiet(body=body, activation=fed, t_end=5.0, viscosity=2.0e-2)
+    lost = abs(_mid_reading(thick) / reference - 1)
+    kept = abs(_mid_reading(held) / reference - 1)
+    assert lost > 0.02 and kept < 0.25 * lost  # measured: 5.1 % lost open loop, 0.6 % with the feedback (4 s to settle)
+    factor = fed.force_factor(body, held.actuation_state[held.last_periods(1)])
+    assert np.all(factor > 1.05)  # it recruited more muscle to do so
+    # the muscles' forces (muscle_work) carry the same factor as the moment the rod took (energetics)
+    work = muscle_work.muscle_work(held, periods=1)
+    e = held.energetics(periods=1)
+    assert work.total_positive + work.total_negative == pytest.approx(0.5 * e.active_power, rel=1e-6)
+    # the other sign is positive feedback: the amplitude falls, the muscle is derecruited
+    wrong = _lamprey_muscles(md.Recruitment(reference, gain=-5.0))[1]
+    away = _quiet(body=body, activation=wrong, t_end=5.0, viscosity=2.0e-2)
+    assert wrong.force_factor(body, away.actuation_state)[-1] < 0.2 and _mid_reading(away) < 0.5 * reference
+
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: md.Recruitment(0.0), r"reference = 0\.0 is out of range"),
+    (lambda: md.Recruitment(10.0, initial=1.0), r"initial = 1\.0 is out of range"),
+    (lambda: md.Recruitment(10.0, sensor=1.5), r"sensor = 1\.5 is out of range"),
+    (lambda: md.Recruitment(10.0, time_constant=0.0), r"time_constant = 0\.0 is out of range"),
+    (lambda: md.WilliamsMuscles(md.BurstDrive(), recruitment="amplitude"), r"recruitment = 'amplitude' must be None or"),
+])
+def test_bad_recruitment_is_a_clear_error(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()

@@ -126,7 +126,7 @@ NOTEBOOKS = (
     Notebook(
         file="5.5-neuromechanics-muscle.ipynb",
         section="5 (beyond)",
-        figures="Williams' (2010) lamprey muscle: work loops at ten phases against the data; isometric twitches; the muscles on the rod (left and right at each joint), the paper's drive as their special case, their work; the neuromechanical phase lag (activation against bending waves; damping, taper and the muscle's dependences switched); fast and slow fibres, recruited slow first",
+        figures="Williams' (2010) lamprey muscle: work loops at ten phases against the data; isometric twitches, and the same preparation's isometric records (out of the fit); the muscles on the rod (left and right at each joint), the paper's drive as their special case, their work; the neuromechanical phase lag (activation against bending waves; damping, taper and the muscle's dependences switched); fast and slow fibres, recruited slow first",
         title="Beyond the paper: a force-generating lamprey muscle, on its own and on the rod",
         reproduce_time="45 s", test_time="45 s",
     ),
@@ -140,7 +140,7 @@ NOTEBOOKS = (
     Notebook(
         file="5.7-lamprey-regime.ipynb",
         section="5 (beyond)",
-        figures="the regime number (f/f1 and the fluid/elastic moment ratio) of the paper's rod and of a juvenile sea lamprey; regime maps of the phase lag, speed and muscle work against stiffness, damping law, muscle strength and N; what decides how far the muscles bend the body; the viscosity experiment with feedback and open-loop controls, beside the animals and the immersed-boundary lamprey's complex modes",
+        figures="the regime number (f/f1 and the fluid/elastic moment ratio) of the paper's rod and of a juvenile sea lamprey; regime maps of the phase lag, speed and muscle work against stiffness, damping law, muscle strength and N; what decides how far the muscles bend the body (with co-contraction); the viscosity experiment with phase and recruitment feedback and open-loop controls, beside the animals and the immersed-boundary lamprey's complex modes",
         title="Beyond the paper: a lamprey in its own regime",
         reproduce_time="2 min", test_time="10 s",
     ),

@@ -15,7 +15,7 @@ from anguilla.shapes import curvature as act
 from anguilla.simulator import simulation
 from anguilla.collection import sweep
 from anguilla.theory import taylor
-from anguilla.common import validation
+from anguilla.common import choices, validation
 from anguilla.shapes import profiles
 from anguilla.analysis import muscle_work
 
@@ -614,6 +614,8 @@ _CLOSED_LOOP_KEYS = ("frequency_hz", "burst_duration_s", "speed_m_s", "tail_ampl
 
 #: the damping laws of the lamprey runs: the paper's reading delta = 2 b^2 delta_bar, or a constant loss tangent
 DAMPING_LAWS = ("paper", "loss-tangent")
+#: the drives of lamprey_point: prescribed bursts, a CPG chain (with phase feedback), or bursts with recruitment feedback
+LAMPREY_FEEDBACK = ("open-loop",) + choices.FEEDBACK_KINDS + ("recruitment",)
 #: the lamprey's phase-lag fitting windows (fractions of the length; issue 31: 0.2-0.7 L and 0.3-0.8 L)
 LAG_WINDOWS = ((0.2, 0.7), (0.3, 0.8))
 
@@ -648,7 +650,7 @@ def _ib_overlap(modes, viscosity_factor):
 @sweep.residuals(balance_residual=1.0)
 def lamprey_point(youngs_modulus=None, damping_law="paper", loss_tangent=None, strength=1.0, core_fraction=0.3,
                   height_ratio=1.0, viscosity_factor=1.0, feedback="open-loop", gain=0.0, frequency=2.0, duty=0.36,
-                  n_links=40, t_end=6.0, periods=2):
+                  n_links=40, t_end=6.0, periods=2, amplitude_reference=None, response="additive"):
     """Notebook 5.7: the juvenile sea lamprey (``named_body("juvenile-sea-lamprey")``) driven by its muscles.
 
     The 14 cm body at ``youngs_modulus`` (Pa; default its own, 0.57 MPa) with the damping law
@@ -660,7 +662,12 @@ def lamprey_point(youngs_modulus=None, damping_law="paper", loss_tangent=None, s
     lamprey preparation's P0 (the section's half-height ``height_ratio`` times its half-width, the mass
     kept a metamorphosing lamprey's: a taller section is narrower), stimulated by prescribed bursts (``feedback="open-loop"``) or a CPG
     chain (``"none"``, ``"directional"``, ``"magnitude"`` with ``gain``) at ``frequency`` (Hz) and ``duty``,
-    one burst wave per body, in water of ``viscosity_factor`` times 1 mPa s (Taylor's drag).
+    one burst wave per body, in water of ``viscosity_factor`` times 1 mPa s (Taylor's drag); the CPG's feedback
+    enters through ``response`` ("additive" or "sine": :class:`anguilla.drives.muscles.PhaseChain`). ``"recruitment"``:
+    the prescribed bursts, with the share of the muscle recruited set by feedback that holds the mid-body
+    curvature amplitude at ``amplitude_reference`` (1/m, as the sensor reads it: ``sensor_amplitude_1_m``
+    of a run without it), at ``gain`` (1/s; :class:`anguilla.drives.muscles.Recruitment`, starting from half
+    the muscle, whose stress is then ``strength`` times P0, so that with ``gain`` 0 it is the open-loop run).
 
     Over the last ``periods`` drive periods: the motion's frequency (Hz), speed (m/s and L/s), tail
     amplitude (fraction of L), curvature amplitude at mid-body and over s/l in [0.75, 0.95] (1/m);
@@ -677,13 +684,15 @@ def lamprey_point(youngs_modulus=None, damping_law="paper", loss_tangent=None, s
     antagonist over the positive work; :class:`anguilla.analysis.muscle_work.MuscleWork`); the complex orthogonal decomposition of the midline (mode 1's
     energy fraction, travelling index, wavelength over 0.3-0.95 L in body lengths, and its overlap with
     the immersed-boundary lamprey's mode at 1x or 10x, NaN at other viscosities); the energy balance's
-    residual.
+    residual; the sensor's amplitude (``sensor_amplitude_1_m``: pi/2 times the mean |kappa| at mid-body, what
+    :class:`anguilla.drives.muscles.Recruitment` reads) and the muscles' mean force over the open-loop
+    muscle's, r / r_0 (``recruitment_factor``: 1 without recruitment).
     """
     from anguilla.drives import muscles as md
     from anguilla.rod import body as bodymod
 
     damping_law = validation.choice("damping_law", damping_law, DAMPING_LAWS)
-    feedback = validation.choice("feedback", feedback, ("open-loop",) + md.FEEDBACK_KINDS)
+    feedback = validation.choice("feedback", feedback, LAMPREY_FEEDBACK)
     strength = validation.real("strength", strength, 0.0, 100.0, low_open=True)
     viscosity_factor = validation.real("viscosity_factor", viscosity_factor, 0.01, 1.0e4)
     frequency = validation.real("frequency", frequency, 0.1, 20.0)
@@ -696,14 +705,29 @@ def lamprey_point(youngs_modulus=None, damping_law="paper", loss_tangent=None, s
     elif loss_tangent is not None:
         raise ValueError(f"loss_tangent = {loss_tangent!r} would be ignored with damping_law = 'paper'")
     wave = dict(frequency=frequency, wavelength=body.length, duty=duty)
+    recruitment = None
+    response = validation.choice("response", response, md.PHASE_RESPONSES)
+    if response != "additive" and feedback not in ("directional", "magnitude"):
+        raise ValueError(f"response = {response!r} would be ignored with feedback = {feedback!r}: give feedback = "
+                         "'directional' or 'magnitude'")
+    if feedback != "recruitment" and amplitude_reference is not None:
+        raise ValueError(f"amplitude_reference = {amplitude_reference!r} would be ignored with feedback = "
+                         f"{feedback!r}: give feedback = 'recruitment'")
     if feedback == "open-loop":
         if gain != 0.0:
             raise ValueError(f"gain = {gain!r} would be ignored with feedback = 'open-loop'")
         drive = md.BurstDrive(**wave)
+    elif feedback == "recruitment":
+        if amplitude_reference is None:
+            raise ValueError("feedback = 'recruitment' needs amplitude_reference (1/m): the mid-body curvature "
+                             "amplitude to hold, e.g. the sensor_amplitude_1_m of the open-loop run in water")
+        drive = md.BurstDrive(**wave)
+        recruitment = md.Recruitment(amplitude_reference, gain=gain, sensor=0.5)
     else:
-        drive = md.PhaseChain(**wave, feedback=feedback, gain=gain)
+        drive = md.PhaseChain(**wave, feedback=feedback, gain=gain, response=response)
     area_fraction, arm = md.section_geometry(core_fraction)
-    muscles = md.WilliamsMuscles(drive, area_fraction=area_fraction, arm=arm, stress=strength * md.LAMPREY_STRESS)
+    muscles = md.WilliamsMuscles(drive, area_fraction=area_fraction, arm=arm, stress=strength * md.LAMPREY_STRESS,
+                                 recruitment=recruitment)
     res = simulation.simulate(body=body, activation=muscles, viscosity=1.0e-3 * viscosity_factor, t_end=t_end,
                               scheme=SCHEME)
     sl = res.last_periods(periods)
@@ -730,6 +754,10 @@ def lamprey_point(youngs_modulus=None, damping_law="paper", loss_tangent=None, s
            "cod_wavelength_L": modes.wavelength(start=0.3, end=0.95) / res.body.length,
            "cod_ib_overlap": _ib_overlap(modes, viscosity_factor),
            "balance_residual": res.energetics(periods=periods).balance_residual}
+    # what a Recruitment sensor at mid-body reads (every run: the open-loop run's is the feedback's reference)
+    sensor = (recruitment or md.Recruitment(1.0, sensor=0.5)).sensor_joint(res.body)
+    out["sensor_amplitude_1_m"] = float(0.5 * np.pi * np.mean(np.abs(kappa[:, sensor])))
+    out["recruitment_factor"] = float(np.mean(muscles.force_factor(res.body, res.actuation_state[sl])))
     for suffix, window in zip(("_a", "_b"), LAG_WINDOWS):
         names = [name + suffix for name in ("speed_ratio", "onset_gradient", "event_speed_ratio",
                                             "event_onset_gradient")]

@@ -52,7 +52,7 @@ from anguilla.shapes import curvature as act
 from anguilla.drives import actuation, williams
 from anguilla.common import choices, validation
 
-__all__ = ["BurstDrive", "PhaseChain", "IdealMuscles", "WilliamsMuscles", "Entrainment", "entrainment", "section_geometry",
+__all__ = ["BurstDrive", "PhaseChain", "Recruitment", "IdealMuscles", "WilliamsMuscles", "Entrainment", "entrainment", "section_geometry",
            "LAMPREY_STRESS", "MARGARIA_POSITIVE_EFFICIENCY", "MARGARIA_NEGATIVE_EFFICIENCY"]
 
 #: Pa: the isometric stress P0 of the lamprey muscle preparation the model was fitted to
@@ -301,21 +301,44 @@ def _williams_joint(t, j, state, kappa, kappa_rate, params, state_rate, forces):
     return net, dk, dr
 
 
+@njit(cache=True)
+def _recruitment_rates(state, kappa, params, state_rate):
+    """Recruitment (:class:`Recruitment`): the last two states, the amplitude estimate a and q, r = 1 / (1 + e^-q).
+
+    Writes their rates and returns r / r_0, the muscles' force over that at the initial recruitment r_0."""
+    nj = int(params[0])
+    base = _S0 + 3 * nj
+    sensor, reference, gain, tau = int(params[base + 1]), params[base + 2], params[base + 3], params[base + 4]
+    initial = params[base + 5]
+    n = state.shape[0]
+    a, q = state[n - 2], state[n - 1]
+    # |kappa| pi / 2: the rectified mean of a sinusoid is 2 / pi of its amplitude
+    state_rate[n - 2] = (0.5 * np.pi * abs(kappa[sensor]) - a) / tau
+    state_rate[n - 1] = gain * (1.0 - a / reference)
+    return 1.0 / (1.0 + np.exp(-q)) / initial
+
+
 @njit(actuation.SIGNATURE, cache=True)
 def williams_kernel(t, state, kappa, kappa_rate, params, state_rate, preferred, preferred_rate, d_kappa, d_rate):
     """kappa_pref = g_j (P_c,right - P_c,left) of two Williams muscles per joint (module docstring).
 
     params: [J, L_op, drive kind (0 burst train, 1 phase chain), the drive's 10 slots, muscle (18),
-    s_j (J), g_j (J), d_j (J)]; state: with a phase chain, its 2 J phases (left, then right) first;
-    then (l_s, v_s, Ca, Caf, m) of the left and the right muscle of each joint. preferred_rate is
+    s_j (J), g_j (J), d_j (J), recruitment (1 or 0), its sensor joint, reference, gain, time constant, r_0];
+    state: with a phase chain, its 2 J phases (left, then right) first; then (l_s, v_s, Ca, Caf, m) of
+    the left and the right muscle of each joint; with recruitment, its two states last. preferred_rate is
     written as 0: the loop does not use it, and a moment drive's energetics do not need it.
     """
     nj = int(params[0])
     if int(params[2]) == 1:
         _chain_rates(state, kappa, kappa_rate, params, state_rate)
+    share = 1.0
+    if int(params[_S0 + 3 * nj]) == 1:
+        share = _recruitment_rates(state, kappa, params, state_rate)
     forces = np.zeros(2)
     for j in range(nj):
         g = params[_S0 + nj + j]
+        if share != 1.0:
+            g = g * share
         net, dk, dr = _williams_joint(t, j, state, kappa, kappa_rate, params, state_rate, forces)
         preferred[j] = g * net
         d_kappa[j] = g * dk
@@ -431,6 +454,61 @@ class PhaseChain:
         return np.concatenate([left, left + np.pi])
 
 
+class Recruitment:
+    """Feedback on how much of the muscle is recruited, holding the body's bending amplitude (beyond the paper).
+
+    Lampreys keep their body's amplitude when the water is made viscous (Tytell et al. 2023: −4 % at 10×)
+    and fish recruit more muscle fibres to swim harder; the phase feedbacks of :class:`PhaseChain` move
+    the bursts' timing, not their strength. Here the share r of each muscle that is active (the same
+    at every joint: recruited motor units, each fibre the same Williams muscle) is set by a slow
+    integral controller on the curvature amplitude at one sensor joint:
+
+        da/dt = (pi/2 |kappa_s| - a) / tau,        dq/dt = gain (1 - a / reference),      r = 1 / (1 + e^-q)
+
+    a is the amplitude the sensor reads (the rectified curvature, low-passed over ``time_constant``
+    tau: pi/2 times the mean of |sin| is 1), and the logistic keeps r in (0, 1) without a clamp. The
+    controller starts at r_0 = ``initial`` with a = ``reference`` (on target). The muscles' forces, and so
+    the active moment, are r / r_0 times those of the muscle as given (its ``stress`` is that of the
+    initial recruitment, so that the whole muscle is 1 / r_0 times as strong): with r held at r_0 (gain 0)
+    the run is the run without recruitment, exactly (tested). A positive gain recruits more when the amplitude
+    falls below the reference; a negative one is positive feedback (r runs to 0 or 1).
+
+    Parameters
+    ----------
+    reference : float
+        The curvature amplitude to hold at the sensor, 1/m (> 0).
+    gain : float
+        1/s, either sign: how fast q moves per unit relative amplitude error (0: r stays ``initial``).
+        Default 5: on the juvenile lamprey at 0.02 MPa, 2 Hz, the force settles within 0.8 % of its
+        final value in 6 s from rest (within 5 % at 2/s; measured against 10 s runs).
+    sensor : float
+        Where the sensor is, a fraction of the body length in [0, 1] (the nearest joint).
+    time_constant : float or None
+        tau, s (> 0); default one period of the drive.
+    initial : float
+        r at the start, in (0, 1) (default 0.5: half the muscle, with room to recruit more).
+    """
+
+    def __init__(self, reference, gain=5.0, sensor=0.5, time_constant=None, initial=0.5):
+        self.reference = validation.real("reference", reference, 0.0, 1.0e4, low_open=True)
+        self.gain = validation.real("gain", gain, -1.0e3, 1.0e3)
+        self.sensor = validation.real("sensor", sensor, 0.0, 1.0)
+        self.time_constant = (None if time_constant is None
+                              else validation.real("time_constant", time_constant, 0.0, 1.0e3, low_open=True))
+        self.initial = validation.real("initial", initial, 0.0, 1.0, low_open=True, high_open=True)
+
+    def sensor_joint(self, body):
+        """The index of the joint nearest ``sensor`` (of the N - 1 joints)."""
+        return int(np.argmin(np.abs(body.s_joints - self.sensor * body.length)))
+
+    def parameters(self, body, frequency):
+        tau = 1.0 / frequency if self.time_constant is None else self.time_constant
+        return np.array([1.0, self.sensor_joint(body), self.reference, self.gain, tau, self.initial])
+
+    def initial_state(self):
+        return np.array([self.reference, np.log(self.initial / (1.0 - self.initial))])
+
+
 class WilliamsMuscles(_Muscles):
     """Lamprey muscles (Williams 2010, :mod:`anguilla.drives.williams`) on both sides of every joint.
 
@@ -450,18 +528,23 @@ class WilliamsMuscles(_Muscles):
         L_op, the muscles' length in the straight body, in units of their rest length L0
         (default the work-loop data's mean length, 2.7 / 2.94).
     area_fraction, arm, stress
-        As for :class:`IdealMuscles` (stress default :data:`LAMPREY_STRESS`, the preparation's P0).
+        As for :class:`IdealMuscles` (stress default :data:`LAMPREY_STRESS`, the preparation's P0: the
+        stress of the whole muscle, all of it recruited).
+    recruitment : Recruitment or None
+        Feedback on the share of the muscle recruited (default none: all of it, always).
     """
 
     kernel = williams_kernel
 
     def __init__(self, drive, muscle=williams.WILLIAMS_2010, operating_length=williams.DATA_MEAN_LENGTH,
-                 area_fraction=0.25, arm=0.5, stress=LAMPREY_STRESS):
+                 area_fraction=0.25, arm=0.5, stress=LAMPREY_STRESS, recruitment=None):
         if not isinstance(drive, (BurstDrive, PhaseChain)):
             raise ValueError(f"drive = {drive!r} must be an anguilla.drives.muscles.BurstDrive or PhaseChain")
         if not isinstance(muscle, williams.MuscleParameters):
             raise ValueError(f"muscle = {muscle!r} must be an anguilla.drives.williams.MuscleParameters")
-        self.drive, self.muscle = drive, muscle
+        if recruitment is not None and not isinstance(recruitment, Recruitment):
+            raise ValueError(f"recruitment = {recruitment!r} must be None or an anguilla.drives.muscles.Recruitment")
+        self.drive, self.muscle, self.recruitment = drive, muscle, recruitment
         self.operating_length = validation.real("operating_length", operating_length, 0.5, 1.5)
         self._geometry_args(area_fraction, arm, stress)
         self.frequency = drive.frequency
@@ -477,25 +560,44 @@ class WilliamsMuscles(_Muscles):
         drive = np.zeros(_DRIVE_SLOTS)
         given = self.drive.parameters(body) if self.chain else self.drive.parameters()
         drive[:len(given)] = given
+        recruit = (self.recruitment.parameters(body, self.drive.frequency) if self.recruitment is not None
+                   else np.zeros(6))
         return np.concatenate([[len(g), self.operating_length, 1.0 if self.chain else 0.0], drive,
-                               self.muscle.as_array(), body.s_joints, g, d]).astype(float)
+                               self.muscle.as_array(), body.s_joints, g, d, recruit]).astype(float)
 
     def initial_state(self, body):
         state = np.zeros((body.n_links - 1, 2, _STATE))
         state[..., 4] = 1.0  # m = 1: no deactivation
         phases = self.drive.initial_phases(body) if self.chain else np.zeros(0)
-        return np.concatenate([phases, state.ravel()])
+        recruit = self.recruitment.initial_state() if self.recruitment is not None else np.zeros(0)
+        return np.concatenate([phases, state.ravel(), recruit])
 
     def state_scale(self, body, frequency):
-        # phases ~ 1 rad; l_s ~ 0.05 L0, v_s ~ 0.5 L0/s, Ca and Caf ~ 1, m ~ 1
+        # phases ~ 1 rad; l_s ~ 0.05 L0, v_s ~ 0.5 L0/s, Ca and Caf ~ 1, m ~ 1; the recruitment's amplitude
+        # estimate ~ its reference, q ~ 1
         phases = np.ones(2 * (body.n_links - 1) if self.chain else 0)
-        return np.concatenate([phases, np.tile([0.05, 0.5, 1.0, 1.0, 1.0], 2 * (body.n_links - 1))])
+        recruit = np.array([self.recruitment.reference, 1.0]) if self.recruitment is not None else np.zeros(0)
+        return np.concatenate([phases, np.tile([0.05, 0.5, 1.0, 1.0, 1.0], 2 * (body.n_links - 1)), recruit])
 
     def muscle_state(self, body, state):
         """The muscles' part of sampled states: (n, N - 1, 2, 5) = (l_s, v_s, Ca, Caf, m), left and right."""
         state = np.asarray(state, float)
         skip = 2 * (body.n_links - 1) if self.chain else 0
-        return state[..., skip:].reshape(state.shape[:-1] + (body.n_links - 1, 2, _STATE))
+        stop = state.shape[-1] - (2 if self.recruitment is not None else 0)
+        return state[..., skip:stop].reshape(state.shape[:-1] + (body.n_links - 1, 2, _STATE))
+
+    def recruited(self, body, state):
+        """The share r of the muscle recruited and the sensor's amplitude estimate (1/m) in sampled states,
+        two arrays of shape (n,); r = 1 and no estimate (NaN) without :class:`Recruitment`."""
+        state = np.atleast_2d(np.asarray(state, float))
+        if self.recruitment is None:
+            return np.ones(state.shape[0]), np.full(state.shape[0], np.nan)
+        return 1.0 / (1.0 + np.exp(-state[:, -1])), state[:, -2].copy()
+
+    def force_factor(self, body, state):
+        """r / r_0 in sampled states, (n,): the muscles' force over the given muscle's (1 without recruitment)."""
+        share = self.recruited(body, state)[0]
+        return share / self.recruitment.initial if self.recruitment is not None else share
 
     def phases(self, body, state):
         """The chain's phases in sampled states, (n, N - 1, 2) rad (left, right); only with a PhaseChain."""
@@ -535,7 +637,8 @@ class WilliamsMuscles(_Muscles):
                          np.ascontiguousarray(kappa, float), np.ascontiguousarray(kappa_rate, float),
                          params, left, right)
         area = self.geometry(body)[0]
-        return self.stress * area * left, self.stress * area * right
+        factor = self.force_factor(body, state)[:, None]  # r / r_0 (1 without Recruitment)
+        return self.stress * area * factor * left, self.stress * area * factor * right
 
 
 # --- entrainment: the isolated chain under imposed bending ----------------------------------------
