@@ -139,6 +139,8 @@ LIBRARY = [
     (lambda: sim(prescribed_shape="circle"), r"prescribed_shape = 'circle' is not one of"),
     (lambda: sim(prescribed_shape="sine", softening=True), r"softening = True cannot be used"),
     (lambda: sim(muscle_arm=2.0), r"muscle_arm = 2\.0 is out of range"),
+    (lambda: sim(body=__import__("anguilla.rod.body", fromlist=["x"]).named_body("american-eel", n_links=10, fin_depth=0.03)),
+     r"the body 'american-eel' has a median fin .* give hydrodynamics = 'reactive' or 'resistive\+reactive'"),
     # results of a run
     (lambda: sim(n_links=6, t_end=0.6).shapes([0.1], frame="body"), r"frame = 'body' is not one of"),
     (lambda: sim(n_links=6, t_end=0.6).shapes([5.0]), r"times = 5\.0 .* is not allowed"),
@@ -186,6 +188,7 @@ CLI = [
     (["simulate", "--height-ratio", "2"], r"--height-ratio 2\.0 applies to --body"),
     (["simulate", "--body", "american-eel", "--height-ratio", "0"], r"height_ratio = 0\.0 is out of range"),
     (["simulate", "--body", "american-eel", "--fin-depth", "0.5"], r"fin_depth = 0\.5 is out of range"),
+    (["simulate", "--body", "american-eel", "--fin-depth", "0.03"], r"has a median fin .* applies to the reactive models only"),
     (["simulate", "--viscosity", "-1"], r"viscosity = -1\.0 is out of range"),
     (["simulate", "--viscosity", "0.01", "--no-fluid"], r"viscosity = 0\.01 would be ignored with fluid = False"),
     (["simulate", "--viscosity", "0.01", "--hydrodynamics", "reactive"], r"viscosity = 0\.01 would be ignored"),
@@ -530,7 +533,7 @@ API_CASES = {
         (lambda r, t, x, y: kinematics.level_crossings(t, y, direction="up"), r"direction = 'up' is not one of"),
     ],
     "kinematics.crossing_wave_speed": [
-        (lambda r, t, x, y: kinematics.crossing_wave_speed(t, [0.1, 0.1], [[], []]), r"position must be strictly increasing"),
+        (lambda r, t, x, y: kinematics.crossing_wave_speed(t, [0.1, 0.1], [[], []]), r"position = \[0\.1, 0\.1\] must be strictly increasing"),
         (lambda r, t, x, y: kinematics.crossing_wave_speed(t, [0.1, 0.2, 0.3], [[]]), r"crossings has 1 arrays"),
     ],
     "kinematics.principal_axis_lateral": [

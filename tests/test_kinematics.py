@@ -509,14 +509,47 @@ def test_a_wave_of_any_shape_is_tracked_at_its_speed():
     assert kept.size == kinematics.crossing_wave_speed(t, s, kinematics.level_crossings(t, u, 0.0, "rising"))[1].size - 1
     # no events, or too few to set a following distance: NaN, not a guess
     assert np.isnan(kinematics.crossing_wave_speed(t, s, [np.array([0.1])] * s.size)[0])
+    # events outside the sampled times are left out
+    late = [np.concatenate([c, c[-1:] + 10.0]) for c in crossings]
+    assert kinematics.crossing_wave_speed(t, s, late)[1].size == kept.size
+
+
+def test_a_wave_too_coarsely_sampled_is_not_mis_paired():
+    # a sine at 1 m/s, points 0.3 and 0.45 periods of delay apart: following by the nearest event would pair
+    # a crossing with the previous wave's (speeds of -4 and -9 m/s); here such a wave is not resolved (NaN),
+    # and one finely sampled is; rising and falling crossings are separate kinds, never paired together
+    f, c = 1.0, 1.0
+    t = np.arange(0.0, 6.0, 1e-3)
+    for delay, resolved in ((0.02, True), (0.2, True), (0.3, False), (0.45, False)):
+        s = np.arange(6) * delay * c / f
+        u = np.sin(2 * np.pi * (f * t[:, None] - f * s[None, :] / c))
+        rise, fall = (kinematics.level_crossings(t, u, 0.0, way) for way in ("rising", "falling"))
+        speed, speeds = kinematics.crossing_wave_speed(t, s, rise, fall)
+        if resolved:
+            assert speed == pytest.approx(c, rel=1e-5) and speeds.size >= 8
+        else:
+            assert np.isnan(speed) or speed == pytest.approx(c, rel=1e-5)  # never a wrong speed
+    # an extra event at one point is claimed at most once: the speeds stay exact
+    s = np.linspace(0.0, 0.1, 11)
+    u = np.sin(2 * np.pi * (t[:, None] - s[None, :]))
+    rise = kinematics.level_crossings(t, u, 0.0, "rising")
+    rise[5] = np.sort(np.concatenate([rise[5], rise[5][2:3] + 0.004]))
+    speed, speeds = kinematics.crossing_wave_speed(t, s, rise)
+    assert np.allclose(speeds, 1.0, rtol=2e-3) and speeds.size >= 4
 
 
 @pytest.mark.parametrize("call, match", [
     (lambda: kinematics.level_crossings([0, 1], np.zeros((3, 2))), r"values has shape \(3, 2\)"),
     (lambda: kinematics.level_crossings([0, 0], np.zeros((2, 2))), r"t must be strictly increasing"),
     (lambda: kinematics.level_crossings([0, 1], np.zeros((2, 2)), direction="up"), r"direction = 'up'"),
-    (lambda: kinematics.crossing_wave_speed([0, 1], [0.2, 0.1], [[], []]), r"position must be strictly increasing"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.2, 0.1], [[], []]), r"position = \[0\.2, 0\.1\] must be strictly increasing"),
     (lambda: kinematics.crossing_wave_speed([0, 1], [0.1, 0.2], [[]]), r"crossings has 1 arrays of event times: one per"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.1, 0.2], [[0.1], [np.nan]]), r"crossings\[1\] = nan"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.1, 0.2], 5), r"crossings = 5 must be a list of arrays"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.1, 0.2], "ab"), r"crossings = 'ab' must be a list of arrays"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.1, 0.2], [[0.5, 0.1], [0.2]]), r"crossings\[0\] must be sorted"),
+    (lambda: kinematics.crossing_wave_speed([0, 1], [0.1, 0.2]), r"give at least one list of event times"),
+    (lambda: kinematics.level_crossings(np.zeros((2, 2)), np.zeros((2, 2))), r"t has shape \(2, 2\): it must be one-dimensional"),
 ])
 def test_bad_crossing_input_is_a_clear_error(call, match):
     with pytest.raises(ValueError, match=match):

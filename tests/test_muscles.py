@@ -89,8 +89,11 @@ def test_co_contraction_is_the_work_one_muscle_does_into_the_other():
     assert np.allclose(work.antagonist, 0.5 * (gross - net), rtol=1e-9, atol=1e-12 * gross.max())
     assert np.all(work.antagonist <= np.minimum(work.positive.sum(axis=1), -work.negative.sum(axis=1)) * (1 + 1e-9))
     assert 0.05 < work.co_contraction_index < 1.0  # long bursts overlap their antagonist's
-    ideal = muscle_work.muscle_work(_quiet(activation=md.IdealMuscles(SINE), t_end=1.0, n_links=12), periods=1)
-    assert np.all(ideal.antagonist == 0.0) and ideal.co_contraction_index == 0.0
+    # shorter bursts overlap less: the index falls with the duty (measured 0.38 at 0.45 against 0.19 at 0.2)
+    brief = md.BurstDrive(frequency=2.0, wavelength=0.2, duty=0.2)
+    short = muscle_work.muscle_work(_quiet(t_end=2.0, n_links=12, activation=md.WilliamsMuscles(brief),
+                                           youngs_modulus=0.05e6), periods=1)
+    assert short.co_contraction_index < 0.8 * work.co_contraction_index
 
 
 def test_williams_muscles_swim_and_their_state_stays_physical():
@@ -384,6 +387,10 @@ def test_additive_feedback_cannot_entrain_the_chain():
     (lambda b: md.entrainment(md.BurstDrive(), b, 2.0, 1.0), r"chain = .* must be an anguilla\.drives\.muscles\.PhaseChain"),
     (lambda b: md.entrainment(md.PhaseChain(feedback="magnitude", gain=5.0), b, -1.0, 1.0), r"forcing_frequency = -1\.0 is out of range"),
     (lambda b: md.entrainment(md.PhaseChain(feedback="magnitude", gain=5.0), b, 2.0, 1.0, region=(0.9, 0.1)), r"region = \[0\.9, 0\.1\] must be two"),
+    (lambda b: md.entrainment(md.PhaseChain(feedback="magnitude", gain=5.0), b, 2.0, 1.0, t_end=0.01),
+     r"t_end = 0\.01 s is too short: .* give t_end >= 10 s"),
+    (lambda b: md.entrainment(md.PhaseChain(feedback="magnitude", gain=5.0), b, 2.0, 1.0, t_end=1.0e5),
+     r"t_end = 100000\.0 s .* about \d+ min: more than the 2e\+08 step-joints"),
     (lambda b: md.PhaseChain(response="sine"), r"response = 'sine' would be ignored with feedback = 'none'"),
 ])
 def test_bad_entrainment_input_is_a_clear_error(call, match):
@@ -440,13 +447,32 @@ def _mid_reading(res, periods=1):
     return 0.5 * np.pi * np.mean(np.abs(kappa[:, (res.body.n_links - 1) // 2]))
 
 
-def test_recruitment_held_at_its_start_is_the_run_without_it():
+@pytest.mark.parametrize("initial", [0.5, 0.3, 0.71])
+def test_recruitment_held_at_its_start_is_the_run_without_it(initial):
+    # the force factor (1 + e^-q0) / (1 + e^-q) is exactly 1 while q = q0, whatever r0 (r / r0 is not, for most)
     body, plain = _lamprey_muscles()
-    held = _lamprey_muscles(md.Recruitment(50.0, gain=0.0))[1]
+    held = _lamprey_muscles(md.Recruitment(50.0, gain=0.0, initial=initial))[1]
     a = _quiet(body=body, activation=plain, t_end=1.0)
     b = _quiet(body=body, activation=held, t_end=1.0)
-    assert np.array_equal(a.phi, b.phi)  # r = r_0 exactly: the force factor is 1, the kernel skips it
+    assert np.array_equal(a.phi, b.phi)  # the kernel skips a factor of exactly 1
     assert np.all(held.force_factor(body, b.actuation_state) == 1.0)
+
+
+def test_recruitment_beside_a_cpg_chain_keeps_the_state_layout():
+    # chain phases first, then the muscles' states, then the recruitment's two: every accessor reads its own part
+    body, _ = _lamprey_muscles()
+    chain = md.PhaseChain(frequency=2.0, wavelength=body.length, feedback="magnitude", gain=50.0)
+    both = md.WilliamsMuscles(chain, area_fraction=0.35, arm=0.5, recruitment=md.Recruitment(50.0, gain=5.0))
+    res = _quiet(body=body, activation=both, t_end=1.0)
+    nj = body.n_links - 1
+    assert res.actuation_state.shape[1] == 2 * nj + 10 * nj + 2
+    ph = both.phases(body, res.actuation_state)
+    assert ph.shape == (len(res.t), nj, 2) and np.allclose(ph[0, :, 1] - ph[0, :, 0], np.pi)
+    m = both.muscle_state(body, res.actuation_state)
+    assert m.shape == (len(res.t), nj, 2, 5) and np.all(m[0, ..., 4] == 1.0)  # deactivation m starts at 1
+    share, reading = both.recruited(body, res.actuation_state)
+    assert share[0] == 0.5 and reading[0] == 50.0 and np.all((share > 0) & (share < 1))
+    assert both.check(body, res.t, res.actuation_state) is None
 
 
 def test_recruitment_holds_the_amplitude_in_viscous_water_and_its_work_balances():

@@ -87,6 +87,7 @@ def test_work_dependent_deactivation_lets_the_force_fall_before_the_muscle_is_le
     (lambda: lm.WILLIAMS_2010.but(k1=-1.0), r"k1 = -1\.0 is out of range"),
     (lambda: lm.WILLIAMS_2010.but(lambda2=2.0), r"lambda2 = 2\.0 is out of range"),
     (lambda: lm.work_loop(1.5), r"phase = 1\.5 is out of range"),
+    (lambda: lm.work_loop(0.1, samples_per_cycle=4), r"samples_per_cycle = 4 is out of range"),
     (lambda: lm.work_loop(0.1, duty=1.0), r"duty = 1\.0 is out of range"),
     (lambda: lm.isolated([0, 1], lambda t: (1, 0), [], parameters={"k1": 1}), r"parameters = .* must be"),
 ])
@@ -157,6 +158,9 @@ def test_twitch_times_of_a_closed_form_contraction():
     assert times.time_to_peak == pytest.approx(tau, abs=5e-4)
     assert times.half_rise == pytest.approx(0.231961 * tau, rel=1e-4)
     assert times.half_relaxation == pytest.approx(2.678347 * tau, rel=1e-4)
+    late = lm.twitch_times(t + 5.0, t * np.exp(-t / tau))  # measured from the record's start
+    assert late.time_to_peak == pytest.approx(times.time_to_peak, abs=1e-9)
+    assert late.half_rise == pytest.approx(times.half_rise, abs=1e-9)
     with pytest.raises(ValueError, match="force must start and end below half its"):
         lm.twitch_times(t, np.ones_like(t))
     with pytest.raises(ValueError, match="one length"):
@@ -172,3 +176,10 @@ def test_the_isometric_records_are_read_as_stored():
     peaks = {k: lm.twitch_times(rec["t"], f).peak for k, f in rec["force"].items()}
     assert peaks == {"short": 0.708, "middle": 0.851, "long": 0.946}  # the file's own maxima
     assert "states no licence" in rec["source"]
+
+
+def test_the_fewest_samples_allowed_keep_the_work_within_its_stated_accuracy():
+    for phase in (0.1, 0.6):
+        coarse = lm.work_loop(phase, samples_per_cycle=lm.MIN_SAMPLES_PER_CYCLE).work
+        fine = lm.work_loop(phase, samples_per_cycle=2000).work
+        assert abs(coarse / fine - 1) < 1e-3  # measured 6.7e-4 and 6.6e-4

@@ -283,8 +283,12 @@ def _midline_arrays(t, x, y, weights):
     if x.shape[1] < 5:
         raise ValueError(f"n_points = {x.shape[1]} is too few: at least 5 points along the midline")
     dt = np.diff(t)
-    if t.size < 2 or np.any(dt <= 0):
-        raise ValueError("t must be strictly increasing")
+    if t.size < 2:
+        raise ValueError(f"the record has {t.size} frame(s): a midline's kinematics need at least two tail beats of "
+                         "frames (t, x and y with one row per frame)")
+    if np.any(dt <= 0):
+        k = int(np.flatnonzero(dt <= 0)[0])
+        raise ValueError(f"t must be strictly increasing: t[{k + 1}] = {t[k + 1]!r} s follows t[{k}] = {t[k]!r} s")
     # uniform to the tolerance, or to the rounding of the times themselves (Unix timestamps of a
     # 100 fps video vary by 2e-7 s from step to step in float64)
     typical = float(np.median(dt))
@@ -849,12 +853,15 @@ def level_crossings(t, values, level=0.0, direction="both"):
     counts once, as the crossing into the side it moves to.
     """
     t = validation.real_array("t", t)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"t has shape {t.shape}: it must be one-dimensional, the sample times (at least 2)")
     values = validation.real_array("values", values)
     direction = validation.choice("direction", direction, ("rising", "falling", "both"))
-    if t.ndim != 1 or values.ndim != 2 or values.shape[0] != t.size or t.size < 2:
-        raise ValueError(f"values has shape {values.shape}: it must be (len(t), n) = ({t.size}, n), len(t) >= 2")
+    if values.ndim != 2 or values.shape[0] != t.size:
+        raise ValueError(f"values has shape {values.shape}: it must be (len(t), n) = ({t.size}, n)")
     if not np.all(np.diff(t) > 0):
-        raise ValueError("t must be strictly increasing")
+        k = int(np.flatnonzero(np.diff(t) <= 0)[0])
+        raise ValueError(f"t must be strictly increasing: t[{k + 1}] = {t[k + 1]!r} s follows t[{k}] = {t[k]!r} s")
     level = validation.real("level", level)
     above = values >= level
     out = []
@@ -868,60 +875,94 @@ def level_crossings(t, values, level=0.0, direction="both"):
     return out
 
 
-def crossing_wave_speed(t, position, crossings):
+def _event_arrays(name, crossings, n, window):
+    """The event times of one kind, checked: n one-dimensional, finite, sorted arrays, those outside ``window`` left out."""
+    if isinstance(crossings, (str, bytes)) or not hasattr(crossings, "__len__"):
+        raise ValueError(f"{name} = {crossings!r} must be a list of arrays of event times (s), one per position")
+    if len(crossings) != n:
+        raise ValueError(f"{name} has {len(crossings)} arrays of event times: one per position ({n}) is needed")
+    arrays = []
+    for j, events in enumerate(crossings):
+        events = validation.real_array(f"{name}[{j}]", events)
+        if events.ndim != 1:
+            raise ValueError(f"{name}[{j}] has shape {events.shape}: it must be a one-dimensional array of times (s)")
+        if np.any(np.diff(events) < 0):
+            raise ValueError(f"{name}[{j}] must be sorted in time (level_crossings returns them so)")
+        arrays.append(events[(events >= window[0]) & (events <= window[1])])
+    return arrays
+
+
+def crossing_wave_speed(t, position, *crossings):
     """The speed (m/s) of a wave tracked by its events along the body: position regressed on time.
 
     How experimentalists measure the speed of an EMG or a curvature wave (e.g. Tytell's
     ``findactivationwave.m`` in tytell/neuromech finds the frame at which each activation burst
     begins at every point of a simulated lamprey): each event (a burst's onset, a zero crossing of
-    the curvature) is followed from point to point along the body, its
-    times t_i at the positions s_i are fitted by the line s = a + c t, and the wave speed is the
-    mean slope c over the events followed along the whole of ``position``. Unlike
-    :func:`phase_speed`, which uses the fundamentals only, this sees the events' own timing: a
-    burst's onset moves with the onset, whatever its duration and shape.
+    the curvature) is followed from point to point along the body, its times t_i at the positions s_i
+    are fitted by the line s = a + c t, and the wave speed is the mean slope c over the events followed
+    along the whole of ``position``. Unlike :func:`phase_speed`, which uses the fundamentals only, this
+    sees the events' own timing: a burst's onset moves with the onset, whatever its duration and shape.
 
     Parameters
     ----------
     t : array (n_t,)
-        The sampled times (s); events are kept only if they lie within them at every point.
+        The sampled times (s): events outside [t[0], t[-1]] are left out.
     position : array (n,)
         The points, strictly increasing (m).
-    crossings : list of n arrays
-        The event times at each point (:func:`level_crossings`).
+    *crossings : lists of n arrays
+        One or more kinds of events (e.g. rising and falling zero crossings, or the left and the right
+        side's onsets), each a list of the sorted event times at each point (:func:`level_crossings`).
+        Each kind is followed on its own: an event is never continued by one of another kind.
 
-    Following: an event at one point continues to the nearest event in time at the next point,
-    if that is closer than a quarter of the median interval between events (at the first point);
-    an event not followed to the last point is dropped. Returns ``(speed, speeds)``: the mean slope
-    and the slope of each event followed (m/s; > 0 tailward); ``speed`` is NaN if none was followed
-    to the end.
+    Following: from each event at the first point, the next point's event is the one nearest the time
+    predicted by the delay so far (the last point's time at the first step), if it lies within a quarter
+    of the median interval between that kind's events at the first point, has not been claimed by another
+    event, and keeps the delay's sign (a wave travels one way); an event not followed to the last point
+    is dropped. So the points must be close enough that a wave moves less than a quarter of that
+    interval from one to the next: a coarser sampling is not resolved (NaN or fewer events), never
+    mis-paired into a wrong speed. Returns ``(speed, speeds)``: the mean slope and the slope of each
+    event followed, in the order of their first-point times (m/s; > 0 tailward); ``speed`` is NaN if
+    none was followed to the end.
     """
     t = validation.real_array("t", t)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"t has shape {t.shape}: it must be one-dimensional, the sample times (at least 2)")
     position = validation.real_array("position", position)
     if position.ndim != 1 or position.size < 2 or not np.all(np.diff(position) > 0):
-        raise ValueError("position must be strictly increasing points along the body (at least two)")
-    if len(crossings) != position.size:
-        raise ValueError(f"crossings has {len(crossings)} arrays of event times: one per position "
-                         f"({position.size}) is needed")
-    first = np.asarray(crossings[0], float)
-    if first.size < 2:
-        return float("nan"), np.zeros(0)
-    reach = 0.25 * float(np.median(np.diff(first)))
-    speeds = []
-    for start in first:
-        times = [start]
-        for events in crossings[1:]:
-            events = np.asarray(events, float)
-            if events.size == 0:
-                break
-            k = int(np.argmin(np.abs(events - times[-1])))
-            if abs(events[k] - times[-1]) >= reach:
-                break
-            times.append(events[k])
-        if len(times) == position.size:
-            speeds.append(np.polyfit(np.asarray(times), position, 1)[0])
-    speeds = np.asarray(speeds, float)
+        raise ValueError(f"position = {position.tolist()!r} must be strictly increasing points along the body "
+                         "(at least two), m")
+    if not crossings:
+        raise ValueError("crossings: give at least one list of event times (one array per position)")
+    found = []  # (first-point time, slope)
+    for kind, events_of_kind in enumerate(crossings):
+        name = "crossings" if len(crossings) == 1 else f"crossings #{kind + 1}"
+        events = _event_arrays(name, events_of_kind, position.size, (t[0], t[-1]))
+        first = events[0]
+        if first.size < 2:
+            continue
+        reach = 0.25 * float(np.median(np.diff(first)))
+        claimed = [np.zeros(e.size, bool) for e in events]
+        for start in first:
+            times = [float(start)]
+            for k in range(1, position.size):
+                candidates = events[k]
+                if candidates.size == 0:
+                    break
+                predicted = times[-1] + (times[-1] - times[-2] if len(times) > 1 else 0.0)
+                order = np.argsort(np.abs(candidates - predicted), kind="stable")
+                pick = next((int(i) for i in order if not claimed[k][i]), None)
+                if pick is None or abs(candidates[pick] - predicted) >= reach:
+                    break
+                step = candidates[pick] - times[-1]
+                if len(times) > 1 and step * (times[1] - times[0]) < 0:
+                    break  # the delay changed sign: not one wave
+                claimed[k][pick] = True
+                times.append(float(candidates[pick]))
+            if len(times) == position.size:
+                found.append((float(start), float(np.polyfit(np.asarray(times), position, 1)[0])))
+    found.sort(key=lambda pair: pair[0])
+    speeds = np.array([slope for _, slope in found], float)
     return (float(np.mean(speeds)) if speeds.size else float("nan")), speeds
-
 
 
 # --- complex orthogonal decomposition ------------------------------------------------------------
@@ -1098,6 +1139,10 @@ def principal_axis_lateral(x, y):
     return ex[:, None] * cy - ey[:, None] * cx
 
 
+#: m: the body lengths of swimming animals (larval fish of a few mm to the largest eels' 1.5 m, and some room),
+#: outside which read_midline_csv warns that the unit is probably wrong
+PLAUSIBLE_BODY_LENGTH = (1.0e-3, 5.0)
+
 #: column names read_midline_csv accepts for each quantity (a unit suffix sets the lengths' unit)
 CSV_COLUMNS = midline_table.COLUMNS
 #: metres per unit of the lengths in a midline table
@@ -1117,5 +1162,20 @@ def read_midline_csv(path, units=None):
     value returned lists them). Returns ``(t, x, y, dropped)``: times (s), coordinates
     (n_frames, n_points, m), and the indices of the frames left out. (The reader is
     :func:`anguilla.common.midline_table.read`, shared with :func:`anguilla.common.published.lamprey_trial`.)
+
+    A body whose length (the median over frames of its midline's arc length) lies outside
+    :data:`PLAUSIBLE_BODY_LENGTH` gets a :class:`KinematicsWarning`: millimetres read as metres
+    make a 200 m fish.
     """
-    return midline_table.read(path, units_name=units)
+    t, x, y, dropped = midline_table.read(path, units_name=units)
+    if x.shape[1] >= 2:
+        arc = np.nansum(np.hypot(np.diff(x, axis=1), np.diff(y, axis=1)), axis=1)
+        arc = arc[arc > 0]
+        length = float(np.median(arc)) if arc.size else float("nan")
+        low, high = PLAUSIBLE_BODY_LENGTH
+        if np.isfinite(length) and not low <= length <= high:
+            warnings.warn(f"{path}: the body is {length:.4g} m long as read (the median arc length of its midline), "
+                          f"outside the {low:g}-{high:g} m of swimming animals: check the coordinates' unit (units=, "
+                          "or the columns' suffix x_mm, x_cm, x_m); millimetres read as metres make a fish 1000 times "
+                          "too long", KinematicsWarning, stacklevel=2)
+    return t, x, y, dropped

@@ -36,7 +36,7 @@ class MuscleWork:
     negative: np.ndarray  #: (N - 1, 2): work while lengthening (stretched while active), J per period (<= 0)
     metabolic: float  #: the proxy sum W+ / 0.25 + |W-| / 1.2 over all muscles (Margaria 1968), J per period
     #: (N - 1,): work one muscle of each joint does into the other, J per period (>= 0; see :func:`muscle_work`)
-    antagonist: np.ndarray = None
+    antagonist: np.ndarray
 
     @property
     def net(self):
@@ -157,6 +157,9 @@ class PhaseLags:
         > 0 when the activation wave outruns the bending wave (mackerel's onsets about 0.44; issue 31).
         ``events`` uses the event-tracked speeds instead of the fundamentals'.
         """
+        length = validation.real("length", length, 0.0, low_open=True)
+        frequency = validation.real("frequency", frequency, 0.0, low_open=True)
+        events = validation.boolean("events", events)
         emg, bend = ((self.emg_onset_speed, self.curvature_crossing_speed) if events
                      else (self.emg_wave_speed, self.curvature_wave_speed))
         return float(length * frequency * (1.0 / bend - 1.0 / emg))
@@ -217,14 +220,14 @@ def phase_lags(result, periods=2, window=(0.2, 0.9)):
     onset = centre - 0.5 * drive.duty
     # the same waves tracked event by event: the stimulus rising through a half (each side's burst onset:
     # the smoothed burst is above a half for exactly its duty) and the curvature's zero crossings
+    # (each side's onsets, and the rising and the falling crossings, are followed as separate kinds)
     right = drive.stimulus(s[None, :], t[:, None])[1]
-    onsets = [np.sort(np.concatenate(pair)) for pair in
-              zip(kinematics.level_crossings(t, left[:, inside], 0.5, "rising"),
-                  kinematics.level_crossings(t, right[:, inside], 0.5, "rising"))]
-    zeros = kinematics.level_crossings(t, kappa[:, inside] - kappa[:, inside].mean(axis=0), 0.0, "both")
+    onsets = [kinematics.level_crossings(t, side[:, inside], 0.5, "rising") for side in (left, right)]
+    bend = kappa[:, inside] - kappa[:, inside].mean(axis=0)
+    zeros = [kinematics.level_crossings(t, bend, 0.0, way) for way in ("rising", "falling")]
     return PhaseLags(s=s.copy(), onset=onset, peak_length=peak, onset_to_peak_length=np.mod(peak - onset, 1.0),
                      curvature_amplitude=np.abs(z_kappa), window=tuple(float(w) * body.length for w in window),
                      emg_wave_speed=kinematics.phase_speed(s[inside], z_burst[inside], f),
                      curvature_wave_speed=kinematics.phase_speed(s[inside], z_kappa[inside], f),
-                     emg_onset_speed=kinematics.crossing_wave_speed(t, s[inside], onsets)[0],
-                     curvature_crossing_speed=kinematics.crossing_wave_speed(t, s[inside], zeros)[0])
+                     emg_onset_speed=kinematics.crossing_wave_speed(t, s[inside], *onsets)[0],
+                     curvature_crossing_speed=kinematics.crossing_wave_speed(t, s[inside], *zeros)[0])

@@ -37,17 +37,22 @@ def read(path, units_name=None, trim=True):
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"{path}: no such file")
-    lines = [line for line in path.read_text(errors="replace").splitlines() if line.strip() and not line.startswith("#")]
-    if not lines:
+    # utf-8-sig: a byte-order mark (Excel's "CSV UTF-8") is not part of the first column's name
+    text = path.read_text(encoding="utf-8-sig", errors="replace")
+    numbered = [(k + 1, line) for k, line in enumerate(text.splitlines())
+                if line.strip() and not line.lstrip().startswith("#")]
+    if not numbered:
         raise ValueError(f"{path}: no table in the file (only comments or blank lines)")
-    reader = csv.DictReader(lines)
-    names = [name.strip() for name in (reader.fieldnames or [])]
+    # fields are stripped of the spaces that spreadsheets write after separators, in the header and the rows alike
+    table_rows = [[field.strip() for field in fields] for fields in csv.reader(line for _, line in numbered)]
+    names = table_rows[0]
     found = {}
     for key, options in COLUMNS.items():
         match = [name for name in names if name in options]
         if not match:
             raise ValueError(f"{path}: no column for {key} (one of {', '.join(options)}); the header is {', '.join(names)}")
         found[key] = match[0]
+    column = {key: names.index(name) for key, name in found.items()}
     suffix = {found["x"].partition("_")[2], found["y"].partition("_")[2]} - {""}
     if len(suffix) > 1:
         raise ValueError(f"{path}: the columns {found['x']} and {found['y']} give different units")
@@ -58,17 +63,19 @@ def read(path, units_name=None, trim=True):
         raise ValueError(f"units = {unit!r}: give the coordinates' unit, one of {', '.join(units.LENGTH_UNITS)} "
                          "(the columns x, y carry none)")
 
-    def number(row, key, line):
-        text = (row.get(found[key]) or "").strip()
+    def number(fields, key, line):
+        k = column[key]
+        text = fields[k] if k < len(fields) else ""
         if text in MISSING and key in ("x", "y"):
             return float("nan")
         try:
             return float(text)
         except ValueError:
-            raise ValueError(f"{path}, row {line}: {found[key]} = {text!r} is not a number") from None
+            raise ValueError(f"{path}, line {line}: {found[key]} = {text!r} is not a number") from None
 
-    rows = [(number(r, "t", i + 2), number(r, "point", i + 2), number(r, "x", i + 2), number(r, "y", i + 2))
-            for i, r in enumerate(reader)]
+    lines = [line for line, _ in numbered[1:]]  # the file's line numbers of the data rows
+    rows = [tuple(number(fields, key, line) for key in ("t", "point", "x", "y"))
+            for line, fields in zip(lines, table_rows[1:])]
     if not rows:
         raise ValueError(f"{path}: the table has a header but no rows")
     table = np.array(rows)
@@ -76,8 +83,14 @@ def read(path, units_name=None, trim=True):
     x = np.full((times.size, points.size), np.nan)
     y = np.full_like(x, np.nan)
     i, j = np.searchsorted(times, table[:, 0]), np.searchsorted(points, table[:, 1])
-    if np.unique(i * points.size + j).size != len(rows):
-        raise ValueError(f"{path}: a point appears twice in one frame (the same t and point on two rows)")
+    cell = i * points.size + j
+    if np.unique(cell).size != len(rows):
+        order = np.argsort(cell, kind="stable")
+        twice = np.flatnonzero(np.diff(cell[order]) == 0)[0]
+        first, second = order[twice], order[twice + 1]
+        raise ValueError(f"{path}: point {table[first, 1]:g} appears twice in the frame t = {table[first, 0]:g} s "
+                         f"(lines {lines[first]} and {lines[second]}): a repeated row, or times rounded so that two "
+                         "frames share one")
     scale = units.LENGTH_UNITS[unit]
     x[i, j], y[i, j] = table[:, 2] * scale, table[:, 3] * scale
     tracked = np.flatnonzero(~np.all(np.isnan(x) | np.isnan(y), axis=1))

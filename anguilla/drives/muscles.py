@@ -303,19 +303,21 @@ def _williams_joint(t, j, state, kappa, kappa_rate, params, state_rate, forces):
 
 @njit(cache=True)
 def _recruitment_rates(state, kappa, params, state_rate):
-    """Recruitment (:class:`Recruitment`): the last two states, the amplitude estimate a and q, r = 1 / (1 + e^-q).
+    """Recruitment (:class:`Recruitment`): the last two states, the amplitude estimate a and p = q - q0.
 
-    Writes their rates and returns r / r_0, the muscles' force over that at the initial recruitment r_0."""
+    Writes their rates and returns r / r_0 = (1 + e^-q0) / (1 + e^-q), the muscles' force over that at the
+    initial recruitment r_0. The state is q's change p, which starts at 0 and stays exactly 0 while the gain
+    is 0 (q itself would not, under the extrapolated scheme's (4 q - q) / 3): the factor is then exactly 1."""
     nj = int(params[0])
     base = _S0 + 3 * nj
     sensor, reference, gain, tau = int(params[base + 1]), params[base + 2], params[base + 3], params[base + 4]
-    initial = params[base + 5]
+    q0 = params[base + 5]
     n = state.shape[0]
-    a, q = state[n - 2], state[n - 1]
+    a, q = state[n - 2], q0 + state[n - 1]
     # |kappa| pi / 2: the rectified mean of a sinusoid is 2 / pi of its amplitude
     state_rate[n - 2] = (0.5 * np.pi * abs(kappa[sensor]) - a) / tau
     state_rate[n - 1] = gain * (1.0 - a / reference)
-    return 1.0 / (1.0 + np.exp(-q)) / initial
+    return (1.0 + np.exp(-q0)) / (1.0 + np.exp(-q))
 
 
 @njit(actuation.SIGNATURE, cache=True)
@@ -323,7 +325,7 @@ def williams_kernel(t, state, kappa, kappa_rate, params, state_rate, preferred, 
     """kappa_pref = g_j (P_c,right - P_c,left) of two Williams muscles per joint (module docstring).
 
     params: [J, L_op, drive kind (0 burst train, 1 phase chain), the drive's 10 slots, muscle (18),
-    s_j (J), g_j (J), d_j (J), recruitment (1 or 0), its sensor joint, reference, gain, time constant, r_0];
+    s_j (J), g_j (J), d_j (J), recruitment (1 or 0), its sensor joint, reference, gain, time constant, q0];
     state: with a phase chain, its 2 J phases (left, then right) first; then (l_s, v_s, Ca, Caf, m) of
     the left and the right muscle of each joint; with recruitment, its two states last. preferred_rate is
     written as 0: the loop does not use it, and a moment drive's energetics do not need it.
@@ -465,7 +467,7 @@ class Recruitment:
 
         da/dt = (pi/2 |kappa_s| - a) / tau,        dq/dt = gain (1 - a / reference),      r = 1 / (1 + e^-q)
 
-    a is the amplitude the sensor reads (the rectified curvature, low-passed over ``time_constant``
+    (the state is q's change from its start, q - q0). a is the amplitude the sensor reads (the rectified curvature, low-passed over ``time_constant``
     tau: pi/2 times the mean of |sin| is 1), and the logistic keeps r in (0, 1) without a clamp. The
     controller starts at r_0 = ``initial`` with a = ``reference`` (on target). The muscles' forces, and so
     the active moment, are r / r_0 times those of the muscle as given (its ``stress`` is that of the
@@ -484,7 +486,8 @@ class Recruitment:
     sensor : float
         Where the sensor is, a fraction of the body length in [0, 1] (the nearest joint).
     time_constant : float or None
-        tau, s (> 0); default one period of the drive.
+        tau, s (> 0); default one period of the drive's own frequency (for a :class:`PhaseChain`, its own
+        frequency: phase feedback may move the actual one).
     initial : float
         r at the start, in (0, 1) (default 0.5: half the muscle, with room to recruit more).
     """
@@ -503,10 +506,15 @@ class Recruitment:
 
     def parameters(self, body, frequency):
         tau = 1.0 / frequency if self.time_constant is None else self.time_constant
-        return np.array([1.0, self.sensor_joint(body), self.reference, self.gain, tau, self.initial])
+        return np.array([1.0, self.sensor_joint(body), self.reference, self.gain, tau, self.initial_q])
+
+    @property
+    def initial_q(self):
+        """q at the start: the log-odds of ``initial``."""
+        return float(np.log(self.initial / (1.0 - self.initial)))
 
     def initial_state(self):
-        return np.array([self.reference, np.log(self.initial / (1.0 - self.initial))])
+        return np.array([self.reference, 0.0])  # a on target; q - q0 = 0
 
 
 class WilliamsMuscles(_Muscles):
@@ -592,12 +600,16 @@ class WilliamsMuscles(_Muscles):
         state = np.atleast_2d(np.asarray(state, float))
         if self.recruitment is None:
             return np.ones(state.shape[0]), np.full(state.shape[0], np.nan)
-        return 1.0 / (1.0 + np.exp(-state[:, -1])), state[:, -2].copy()
+        return 1.0 / (1.0 + np.exp(-(self.recruitment.initial_q + state[:, -1]))), state[:, -2].copy()
 
     def force_factor(self, body, state):
         """r / r_0 in sampled states, (n,): the muscles' force over the given muscle's (1 without recruitment)."""
-        share = self.recruited(body, state)[0]
-        return share / self.recruitment.initial if self.recruitment is not None else share
+        state = np.atleast_2d(np.asarray(state, float))
+        if self.recruitment is None:
+            return np.ones(state.shape[0])
+        # the kernel's form, exactly 1 while q = q0 (r / r0 computed as such is not, for most r0)
+        q0 = self.recruitment.initial_q
+        return (1.0 + np.exp(-q0)) / (1.0 + np.exp(-(q0 + state[:, -1])))
 
     def phases(self, body, state):
         """The chain's phases in sampled states, (n, N - 1, 2) rad (left, right); only with a PhaseChain."""
@@ -690,6 +702,14 @@ class Entrainment:
     burst_phase: float  #: cycles in [0, 1): the left burst's onset at mid-chain after the bending's peak (nan if not entrained)
 
 
+#: entrainment runs at least this many periods of the slower rhythm (half of them measured)
+MIN_ENTRAINMENT_PERIODS = 20.0
+#: and at most this much work (steps times joints): past it, refused with the estimated time
+MAX_ENTRAINMENT_WORK = 2.0e8
+#: s per step and joint of the entrainment integration (measured on this project's 2-core machine: 7e-7)
+ENTRAINMENT_SECONDS_PER_STEP_JOINT = 7.0e-7
+
+
 def entrainment(chain, body, forcing_frequency, amplitude, region=(0.0, 1.0), t_end=None, dt=None, tolerance=1.0e-4):
     """The isolated chain (no muscles, no fluid) driven only by its feedback from an imposed bending.
 
@@ -751,11 +771,21 @@ def entrainment(chain, body, forcing_frequency, amplitude, region=(0.0, 1.0), t_
     t_end = validation.real("t_end", max(100.0 / chain.frequency, 50.0 / forcing_frequency) if t_end is None else t_end,
                             0.0, 1.0e5, low_open=True)
     dt = validation.real("dt", 1.0 / (200.0 * f_max) if dt is None else dt, 0.0, 0.05 / f_min, low_open=True)
+    if t_end < MIN_ENTRAINMENT_PERIODS / f_min:
+        raise ValueError(f"t_end = {t_end!r} s is too short: the frequency is measured over the run's second half, which "
+                         f"must hold at least {MIN_ENTRAINMENT_PERIODS / 2:g} periods of the slower rhythm "
+                         f"({f_min:g} Hz): give t_end >= {MIN_ENTRAINMENT_PERIODS / f_min:g} s (default: 100 periods)")
     muscles = WilliamsMuscles(chain)
     params = muscles.parameters(body, 0.0, t_end, t_end)
     nj = body.n_links - 1
     theta = chain.initial_phases(body).astype(float)
     steps = int(np.ceil(t_end / dt))
+    if steps * nj > MAX_ENTRAINMENT_WORK:
+        raise ValueError(f"t_end = {t_end!r} s at dt = {dt:.3g} s is {steps} steps of {nj} joints, about "
+                         f"{steps * nj * ENTRAINMENT_SECONDS_PER_STEP_JOINT / 60:.0f} min: more than the "
+                         f"{MAX_ENTRAINMENT_WORK:.0e} step-joints (about "
+                         f"{MAX_ENTRAINMENT_WORK * ENTRAINMENT_SECONDS_PER_STEP_JOINT / 60:.0f} min) allowed; "
+                         "give a shorter t_end, a larger dt or fewer links")
     dt = t_end / steps
     mid = nj // 2
     theta_half, theta, onsets, count = _entrain(theta, params, amplitude * inside.astype(float), s,

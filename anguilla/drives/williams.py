@@ -379,13 +379,20 @@ DATA_AMPLITUDE = 0.125 / REST_LENGTH_MM
 DATA_DUTY = 0.36
 
 
+#: the fewest samples per cycle of a work loop: the work is a trapezoidal sum on them (second order), within 7e-4 of
+#: its converged value at 100 (measured at phases 0.1, 0.4 and 0.6, 1 Hz, against 2000 samples: 4 samples were 33 % off,
+#: 16 were 2.7 %, 32 were 0.6 %, 200 (the default) 1.6e-4)
+MIN_SAMPLES_PER_CYCLE = 100
+
+
 def work_loop(phase, *, cycles=2, frequency=1.0, amplitude=DATA_AMPLITUDE, mean_length=DATA_MEAN_LENGTH,
               duty=DATA_DUTY, parameters=WILLIAMS_2010, samples_per_cycle=200):
     """A work loop: sinusoidal length at ``frequency`` (Hz), stimulated for ``duty`` of each cycle.
 
     The stimulus starts at each cycle's start; the length peaks ``phase`` cycles later (the data's
     convention). Runs ``cycles`` cycles from rest and reports the last: the work W = -closed integral
-    of P_c dL (positive when the muscle shortens under load) and the peak force.
+    of P_c dL (positive when the muscle shortens under load) and the peak force, on ``samples_per_cycle``
+    samples per cycle (at least :data:`MIN_SAMPLES_PER_CYCLE`, which keeps the work within 1e-3).
     """
     phase = validation.real("phase", phase, 0.0, 1.0, high_open=True)
     cycles = validation.integer("cycles", cycles, 1, 100)
@@ -393,7 +400,7 @@ def work_loop(phase, *, cycles=2, frequency=1.0, amplitude=DATA_AMPLITUDE, mean_
     duty = validation.real("duty", duty, 0.0, 1.0, low_open=True, high_open=True)
     amplitude = validation.real("amplitude", amplitude, 0.0, 0.5)
     mean_length = validation.real("mean_length", mean_length, 0.3, 2.0)
-    samples_per_cycle = validation.integer("samples_per_cycle", samples_per_cycle, 4, 100000)
+    samples_per_cycle = validation.integer("samples_per_cycle", samples_per_cycle, MIN_SAMPLES_PER_CYCLE, 100000)
     period = 1.0 / frequency
     t = np.linspace(0.0, cycles * period, cycles * samples_per_cycle + 1)
     bursts = [(k * period, (k + duty) * period) for k in range(cycles)]
@@ -409,7 +416,7 @@ class TwitchTimes:
     """The time course of an isometric contraction, as physiologists summarise it (s; force as given)."""
 
     peak: float  #: largest force
-    time_to_peak: float  #: s from the record's start to the largest force
+    time_to_peak: float  #: s from the record's start (t[0]) to the largest force
     half_rise: float  #: s from the start to the force's first reaching half its peak
     half_relaxation: float  #: s from the start to its falling back below half its peak after it
 
@@ -417,14 +424,16 @@ class TwitchTimes:
 def twitch_times(t, force):
     """Peak, time to peak and the half-rise and half-relaxation times of a sampled contraction.
 
-    The half-peak crossings are interpolated linearly between samples; the peak is the largest
+    Times are measured from ``t[0]`` (the record's start: the stimulus onset, for the records compared
+    here). The half-peak crossings are interpolated linearly between samples; the peak is the largest
     sample. ``t`` (s, increasing) and ``force`` (any unit) are one-dimensional of one length; the
     force must rise above half its peak after the start and fall below it before the end.
     """
     t = validation.real_array("t", t)
     force = validation.real_array("force", force)
     if t.ndim != 1 or force.shape != t.shape or t.size < 3 or np.any(np.diff(t) <= 0):
-        raise ValueError("t and force must be one-dimensional arrays of one length (>= 3), t increasing (s)")
+        raise ValueError(f"t (shape {t.shape}) and force (shape {force.shape}) must be one-dimensional arrays of one "
+                         "length (>= 3), t increasing (s)")
     k = int(np.argmax(force))
     half = 0.5 * force[k]
     if not force[k] > 0 or force[0] >= half or force[-1] >= half:
@@ -435,4 +444,5 @@ def twitch_times(t, force):
     def crossing(i):
         return float(t[i - 1] + (t[i] - t[i - 1]) * (half - force[i - 1]) / (force[i] - force[i - 1]))
 
-    return TwitchTimes(float(force[k]), float(t[k]), crossing(up), crossing(down))
+    start = float(t[0])
+    return TwitchTimes(float(force[k]), float(t[k]) - start, crossing(up) - start, crossing(down) - start)

@@ -478,6 +478,14 @@ def _build_fluid(body, *, fluid, fluid_density, viscosity, normal_coefficient, h
         raise ValueError(f"added_mass_coefficient = {added_mass_coefficient!r} applies to the reactive models: give "
                          "hydrodynamics = 'reactive' or 'resistive+reactive' (the resistive model, the default, has "
                          "no added mass)")
+    # the same for a body's median fin: it adds added-mass depth only (anguilla.rod.body.named_body), which
+    # Taylor's drag does not read (issue 35: named_body(..., fin_depth=0.03) swam as without it)
+    if (hydrodynamics == "resistive" and (fluid is True or fluid is False or fluid is None)
+            and np.any(np.asarray(body.depth_nodes) != np.asarray(body.a_nodes))):
+        raise ValueError(f"the body {body.name!r} has a median fin (an added-mass depth beyond its half-height, up to "
+                         f"{float(np.max(body.depth_nodes)):.4g} m), which applies to the reactive models only: give "
+                         "hydrodynamics = 'reactive' or 'resistive+reactive', or the body without its fin (Taylor's "
+                         "drag, the default, reads the body's half-height and width, not the fin)")
     for f in drag:
         f.check(body)
     if hydrodynamics == "resistive":
