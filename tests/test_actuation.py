@@ -218,6 +218,35 @@ class _ExplicitReflex(actuation.RateReflex):
     kernel = _explicit_reflex
 
 
-def test_the_same_reflex_left_explicit_blows_up():
-    with pytest.raises(anguilla.SimulationError, match="non-finite"):
+def test_the_same_reflex_left_explicit_blows_up_and_the_failure_names_the_drive():
+    with pytest.raises(anguilla.SimulationError,
+                       match=r"non-finite .* \(drive: _ExplicitReflex\(gain=0\.01\); forcings: TaylorDragForcing; "
+                             r"the fastest bending then at joint \d+ of \d+"):
         anguilla.simulate(activation=_ExplicitReflex(_sine(), 0.01), **SHORT)
+
+
+def test_a_rate_reflex_that_would_undo_the_bodys_damping_is_refused_naming_the_limit():
+    # kappa_pref = kappa_sine - c kappa_t adds EI c to the joints' damping delta: c < -delta/EI is negative damping
+    body = anguilla.simulate(n_links=10, t_end=0.6).body
+    limit = float(np.min(body.delta / body.EI))
+    with pytest.raises(ValueError, match=r"gain = -0\.05 s makes the joints' damping delta \+ EI gain negative .* "
+                                         r"allowed gain >= -min\(delta / EI\) = -0\.000363"):
+        anguilla.simulate(activation=actuation.RateReflex(_sine(), -0.05), n_links=10, t_end=0.6)
+    # just inside the limit it runs (the water damps too)
+    res = anguilla.simulate(activation=actuation.RateReflex(_sine(), -0.9 * limit), n_links=10, t_end=0.6)
+    assert np.all(np.isfinite(res.phi))
+
+
+def test_the_protocols_worked_example_runs_exactly_as_printed():
+    # the module docstring's user actuation, extracted and run as a user would paste it into a cell
+    import textwrap
+
+    from anguilla.drives import actuation as actuation_module
+    doc = actuation_module.__doc__
+    start = doc.index("run exactly as printed by")
+    block = doc[doc.index("::\n", start) + 3:doc.index("runs compiled like the built-in ones")]
+    namespace = {}
+    exec(compile(textwrap.dedent(block), "actuation-docstring-example", "exec"), namespace)
+    result = namespace["result"]
+    assert np.all(np.isfinite(result.phi)) and result.t[-1] == pytest.approx(2.0)
+    assert result.mas > 0.05  # it swims, head first

@@ -65,22 +65,42 @@ A worked example: adding one
 ----------------------------
 A preferred curvature whose amplitude follows the body's measured curvature is
 :class:`CurvatureFeedback` below: its kernel is a dozen lines of ordinary numba, its state one
-gain. A user's own actuation, defined in a notebook cell::
+gain. A user's own actuation, defined in a notebook cell (run exactly as printed by
+``tests/test_actuation.py``)::
 
-    import numba, numpy as np
-    from anguilla import actuation
+    import numba
+    import numpy as np
+
+    import anguilla
+    from anguilla.drives import actuation
+    from anguilla.shapes import curvature
 
     @numba.njit
     def damped_kernel(t, state, kappa, kappa_rate, params, state_rate, preferred, preferred_rate, d_kappa, d_rate):
-        # kappa_pref = A sin(2 pi (s/l - f t)) - c kappa_t: a drive with a curvature-rate reflex
+        # kappa_pref = A sin(2 pi (s/l - f t)) - c kappa_t: a drive with a reflex on the bending rate. The
+        # reflex is a joint damping EI c: its derivative d_rate = -c lets the stepper treat it implicitly
+        # (left explicit, c = 1e-3 s makes the run blow up)
+        amplitude, frequency, c = params[0], params[1], params[-1]
         for j in range(preferred.shape[0]):
-            phase = 2 * np.pi * (params[2 + j] - params[1] * t)
-            preferred[j] = params[0] * np.sin(phase) - params[-1] * kappa_rate[j]
-            preferred_rate[j] = -2 * np.pi * params[1] * params[0] * np.cos(phase)
+            phase = 2 * np.pi * (params[2 + j] - frequency * t)
+            preferred[j] = amplitude * np.sin(phase) - c * kappa_rate[j]
+            preferred_rate[j] = -2 * np.pi * frequency * amplitude * np.cos(phase)
+            d_kappa[j] = 0.0
+            d_rate[j] = -c
 
     class Damped(actuation.Actuation):
         kernel = damped_kernel
-        ...
+
+        def __init__(self, amplitude, frequency, c):
+            self.amplitude, self.frequency, self.c = amplitude, frequency, c  # 1/m, Hz, s
+            # the open-loop curvature the rod starts from (the reflex is zero at rest)
+            self.curvature = curvature.CallableCurvature(
+                lambda s, t: amplitude * np.sin(2 * np.pi * (s / 0.2 - frequency * t)))
+
+        def parameters(self, body, t_start, t_stop, reach):
+            return np.concatenate([[self.amplitude, self.frequency], body.s_joints / body.length, [self.c]])
+
+    result = anguilla.simulate(activation=Damped(20.0, 2.0, 1.0e-3), t_end=2.0)
 
 runs compiled like the built-in ones (``simulate(activation=Damped(...))``); the stepper
 itself is compiled once, for every actuation (:data:`SIGNATURE` is fixed, and the kernel is
@@ -370,6 +390,12 @@ class RateReflex(Actuation):
         self.gain = validation.real("gain", gain, -1.0e3, 1.0e3)
 
     def parameters(self, body, t_start, t_stop, reach):
+        # a negative gain is a negative joint damping: past the body's own damping the joints are unstable
+        # (issue 35: RateReflex(sine, -0.05) ran to a bare "non-finite")
+        limit = float(np.min(np.asarray(body.delta, float) / np.asarray(body.EI, float)))
+        if self.gain < -limit:
+            raise ValueError(f"gain = {self.gain!r} s makes the joints' damping delta + EI gain negative on this body: "
+                             f"the rod is then unstable; allowed gain >= -min(delta / EI) = {-limit:.4g} s")
         return np.concatenate([[self.gain], self.sine.parameters(body, t_start, t_stop, reach)])
 
 

@@ -170,7 +170,36 @@ def _sbdf2_steps(su):
     return (2.0 * coarse, coarse, coarse / 2.0)
 
 
-def _raise_failed(run, res, scheme):
+#: the settings of an actuation or forcing that a failure message names when they are present
+_NAMED_SETTINGS = ("feedback", "gain", "response", "target", "time_constant", "reference")
+
+
+def _part(obj):
+    """A drive's or forcing's name with its feedback settings, for a failure message."""
+    settings = [(name, getattr(obj, name)) for name in _NAMED_SETTINGS
+                if isinstance(getattr(obj, name, None), (int, float, str)) and not isinstance(getattr(obj, name), bool)]
+    inner = [getattr(obj, name) for name in ("drive", "recruitment") if getattr(obj, name, None) is not None]
+    text = type(obj).__name__ + (f"({', '.join(f'{k}={v!r}' for k, v in settings)})" if settings else "")
+    return text + "".join(f" with {_part(part)}" for part in inner)
+
+
+def _active_parts(su):
+    """What was active in a run: its drive (with its feedback) and its forcings, and where it bent most."""
+    forcings = ", ".join(_part(f) for f in su.fluid.forcings) or "none"
+    return f"drive: {_part(su.drive.actuation)}; forcings: {forcings}"
+
+
+def _where(res):
+    """The joint that bent fastest in the last finite sample of a failed run (its first sign of trouble)."""
+    phid = np.asarray(res.phid, float)
+    finite = np.flatnonzero(np.all(np.isfinite(phid), axis=1))
+    if finite.size == 0 or phid.shape[1] < 2:
+        return ""
+    rates = np.abs(np.diff(phid[finite[-1]]))
+    return f"; the fastest bending then at joint {int(np.argmax(rates)) + 1} of {rates.size} (from the head)"
+
+
+def _raise_failed(run, res, scheme, su=None):
     """A run's state became non-finite or lost its stiffness: say so, with the partial result."""
     if run.status == 3:
         raise SimulationError(f"the actuation's d kappa_pref / d kappa reached 1 at a joint near t = "
@@ -185,8 +214,9 @@ def _raise_failed(run, res, scheme):
                      "a smaller dt",
             "extrapolated": f"even at dt = {run.stepper.step:.3g} s",
             "tolerance": f"even at dt = {run.stepper.step:.3g} s"}[scheme]
+    active = f" ({_active_parts(su)}{_where(res)})" if su is not None else ""
     raise SimulationError(f"the state became non-finite near t = {res.t[-1]:.4f} s "
-                          f"({hint}); the partial result is in .result", res)
+                          f"({hint}){active}; the partial result is in .result", res)
 
 
 def _run_sbdf2(su):
@@ -239,7 +269,7 @@ def _run_sbdf2(su):
         if failed:
             res = make_result(*failed[0].samples(), complete=False)
             res.steps = _statistics(runs, scheme, refinements, estimate, ratio, extrapolation_estimate, tolerance)
-            _raise_failed(failed[0], res, scheme)
+            _raise_failed(failed[0], res, scheme, su)
         t_reached = t_stop
         if not until_converged:
             continue
