@@ -250,3 +250,39 @@ def test_the_protocols_worked_example_runs_exactly_as_printed():
     result = namespace["result"]
     assert np.all(np.isfinite(result.phi)) and result.t[-1] == pytest.approx(2.0)
     assert result.mas > 0.05  # it swims, head first
+
+
+@numba.njit
+def _nan_kernel(t, state, kappa, kappa_rate, params, state_rate, preferred, preferred_rate, d_kappa, d_rate):
+    for j in range(preferred.shape[0]):
+        preferred[j] = params[0] * np.nan
+
+
+class _NanDrive(actuation.Actuation):
+    kernel = _nan_kernel
+
+    def parameters(self, body, t_start, t_stop, reach):
+        return np.ones(1)
+
+
+def test_a_user_actuation_is_checked_against_the_protocol_when_simulate_receives_it():
+    # no .curvature: named, with what to give; a kernel that writes NaN: named, with the output and the joint;
+    # no parameters(): named; parameters() with a NaN: named
+    with pytest.raises(ValueError, match=r"activation = _NanDrive\(\.\.\.\) has no \.curvature"):
+        anguilla.simulate(activation=_NanDrive(), **SHORT)
+    nan_drive = _NanDrive()
+    nan_drive.curvature = _sine()
+    with pytest.raises(ValueError, match=r"its kernel _nan_kernel wrote preferred\[0\] = nan at t = 0"):
+        anguilla.simulate(activation=nan_drive, **SHORT)
+
+    class NoParameters(actuation.Actuation):
+        kernel = actuation.sine_kernel
+        curvature = _sine()
+
+    with pytest.raises(ValueError, match=r"NoParameters\(\.\.\.\) does not define parameters"):
+        anguilla.simulate(activation=NoParameters(), **SHORT)
+    bad_params = _NanDrive()
+    bad_params.curvature = _sine()
+    bad_params.parameters = lambda body, t0, t1, reach: np.array([1.0, np.inf])
+    with pytest.raises(ValueError, match=r"parameters\(\) returned a non-finite value at index 1"):
+        anguilla.simulate(activation=bad_params, **SHORT)

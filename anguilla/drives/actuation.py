@@ -143,7 +143,8 @@ class Actuation(_kernels.CompiledPart):
     span_dependent = False
 
     def parameters(self, body, t_start, t_stop, reach):
-        raise NotImplementedError
+        raise NotImplementedError(f"{type(self).__name__} must define parameters(body, t_start, t_stop, reach), the flat "
+                                  "float64 array its kernel reads (anguilla.drives.actuation)")
 
     #: whether the actuation is a moment drive (muscles): the energetics then count the active power
     #: as the moment's, sum_j h EI kappa_pref kappa_t (anguilla.analysis.energetics), not the preferred curvature's

@@ -364,6 +364,8 @@ def set_up(*, amplitude, length, radius, height, n_links, density, youngs_modulu
                    taper=taper, user_law=fluid_.user_law, dt=dt, forcings=fluid_.forcings)
     actuation = actuation_models.as_actuation(curvature) if given_actuation is None else given_actuation
     _check_actuation_route(actuation, route, softening)
+    if given_actuation is not None:
+        _check_first_call(actuation, body, t_end)
     # the kernel multiplies this softening fraction per unit |kappa| by |kappa| at every step
     soft = (calcium.softening_fraction(1.0, body.b_joints, body.h, muscle_arm) if softening
             else np.zeros(body.n_links - 1))
@@ -413,6 +415,11 @@ def _build_curvature(body, *, activation, amplitude, mean_curvature, wavelengths
     given_actuation = None
     if isinstance(activation, actuation_models.Actuation):
         # an actuation object (anguilla.drives.actuation): the rod starts in the shape of its curvature
+        if getattr(activation, "curvature", None) is None:
+            raise ValueError(f"activation = {type(activation).__name__}(...) has no .curvature: an actuation gives the "
+                             "open-loop curvature kappa(s, t) the rod starts from (the protocol of "
+                             "anguilla.drives.actuation), e.g. self.curvature = "
+                             "anguilla.shapes.curvature.SineCurvature(0.0, 0.2) to start straight")
         given_actuation = activation
         curvature = activation.curvature
         wave_speed = getattr(curvature, "wave_speed", None) or float(frequency) * body.length / float(wavelengths)
@@ -667,6 +674,42 @@ def _route(body, *, prescribed_shape, softening, method, ends, taper, user_law, 
                              "(the fixed-step Python route has no added mass): give method = 'Radau', ...")
         return "python"
     return "sbdf2"
+
+
+def _check_first_call(actuation, body, t_end):
+    """A user's actuation, called once at t = 0 from its initial state on the straight rod: its parameters and
+    initial state must be finite arrays, and its kernel's outputs finite (issue 35: a NaN from a user's kernel
+    ended in a bare "the state became non-finite"). Names the kernel and the output."""
+    name = type(actuation).__name__
+    actuation.pointer()  # its kernel compiled for the protocol's signature first (a TypeError naming it if not)
+    reach = min(float(t_end), 1.0e-2)
+    try:
+        params = np.ascontiguousarray(actuation.parameters(body, 0.0, reach, reach), dtype=float)
+    except NotImplementedError:
+        raise ValueError(f"activation = {name}(...) does not define parameters(body, t_start, t_stop, reach): the "
+                         "flat float64 array its kernel reads (the protocol of anguilla.drives.actuation)") from None
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"activation = {name}(...): its parameters(body, t_start, t_stop, reach) must return a flat "
+                         f"array of numbers ({error})") from None
+    if params.ndim != 1 or not np.all(np.isfinite(params)):
+        raise ValueError(f"activation = {name}(...): parameters() returned "
+                         + (f"shape {params.shape}" if params.ndim != 1 else
+                            f"a non-finite value at index {int(np.flatnonzero(~np.isfinite(params))[0])}")
+                         + ": it must be a flat array of finite numbers")
+    state = np.ascontiguousarray(actuation.initial_state(body), dtype=float)
+    if state.ndim != 1 or not np.all(np.isfinite(state)):
+        raise ValueError(f"activation = {name}(...): initial_state(body) must be a flat array of finite numbers")
+    nj = body.n_links - 1
+    outputs = {"state_rate": np.zeros(state.size), "preferred": np.zeros(nj), "preferred_rate": np.zeros(nj),
+               "d_kappa": np.zeros(nj), "d_rate": np.zeros(nj)}
+    kernel = type(actuation).kernel
+    kernel(0.0, state, np.zeros(nj), np.zeros(nj), params, *outputs.values())
+    for output, values in outputs.items():
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            raise ValueError(f"activation = {name}(...): its kernel {getattr(kernel, '__name__', kernel)!s} wrote "
+                             f"{output}[{int(bad[0])}] = {float(values[bad[0]])!r} at t = 0 from its initial state on the "
+                             "straight rod: every output must be finite")
 
 
 def _check_actuation_route(actuation, route, softening):
