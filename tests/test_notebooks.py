@@ -96,9 +96,11 @@ QUICK = {
          "taper 0.6, damping 0.1 N s", "damping scan (N s): 0.3", "recruited muscle, slow fraction 0.3"],
     ),
     "5.6-neuromechanics-closed-loop.ipynb": (
-        {"directional_gains": [100.0], "magnitude_gains": [50.0], "viscosity_factors": [1.0, 10.0], "n_links": 12,
+        # a gain of 1e4 breaks the chain's phase locking: reported in its row, not a stop (issue 35)
+        {"directional_gains": [100.0], "magnitude_gains": [50.0, 10000.0], "viscosity_factors": [1.0, 10.0], "n_links": 12,
          "t_end": 3.0, "entrain_gain": -150.0, "entrain_amplitude": 5.0, "forcing_ratios": [0.9, 1.0, 1.1]},
-        ["directional, g = +100", "magnitude, g = +50", "lampreys (Tytell et al. 2023)",
+        ["directional, g = +100", "magnitude, g = +50", "magnitude, g = +10000", "| failed: SimulationError: the CPG chain lost",
+         "lampreys (Tytell et al. 2023)",
          "g = -150 rad/s per unit strain, A = 5 1/m", "middle quarter"],
     ),
     "5.7-lamprey-regime.ipynb": (
@@ -158,6 +160,21 @@ def test_bad_papermill_parameter_gives_clear_error_naming_it(tmp_path):
     assert not outcome.ok
     assert name in outcome.message and "cell" in outcome.message
     assert "ValueError: n_points = -5 is out of range: allowed [10, 100000]" in outcome.message
+
+
+@pytest.mark.parametrize("name,params,message", [
+    ("5.5-neuromechanics-muscle.ipynb", {"fibre_frequencies": []}, "fibre_frequencies = [] has 0 item(s): give at least 1"),
+    ("5.5-neuromechanics-muscle.ipynb", {"phases": []}, "phases = [] has 0 item(s): give at least 1"),
+    ("5.5-neuromechanics-muscle.ipynb", {"figure_dir": 42}, "figure_dir = 42 must be a folder's path"),
+    ("5.6-neuromechanics-closed-loop.ipynb", {"forcing_ratios": []}, "forcing_ratios = [] has 0 item(s): give at least 1"),
+])
+def test_empty_or_mistyped_parameters_fail_in_the_checking_cell(name, params, message, tmp_path):
+    # issue 35: these passed the check and failed deep (argmax of nothing, an IndexError, the first save) or
+    # printed empty tables
+    outcome = reproduce.run_notebook(NOTEBOOKS / name, tmp_path / name, dict({"figure_dir": str(tmp_path)}, **params),
+                                     cell_timeout=120)
+    assert not outcome.ok and message in outcome.message, outcome.message[-500:]
+    assert "'import numpy as np" in outcome.message  # the checking cell, the notebook's second
 
 
 @pytest.mark.parametrize("params,message", [

@@ -9,6 +9,7 @@ import os
 from pathlib import Path
 
 from anguilla import _paths
+from anguilla.common import validation
 
 STYLE_FILE = Path(__file__).with_name("anguilla.mplstyle")
 #: the committed figures (README, notebooks); written only by ``python -m anguilla refresh``
@@ -33,7 +34,7 @@ def save(fig, name, directory="figures"):
     refresh``, which sets ``ANGUILLA_MAINTAINER=1``); anyone else's run of a notebook saves its
     figures to ``build/figures/`` instead, so that experimenting never replaces them.
     """
-    path = Path(directory)
+    path = Path(validation.folder("directory", directory))
     if path.resolve() == COMMITTED_FIGURES.resolve() and os.environ.get("ANGUILLA_MAINTAINER") != "1":
         path = BUILD_FIGURES
     os.makedirs(path, exist_ok=True)

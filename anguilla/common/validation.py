@@ -97,9 +97,12 @@ def real_array(name, value, low=None, high=None, *, low_open=False, high_open=Fa
     return arr
 
 
-def sequence(name, value):
-    """Return ``value`` as a list if it is a list or tuple (a YAML list), else raise ``ValueError``."""
+def sequence(name, value, min_length=0):
+    """Return ``value`` as a list if it is a list or tuple (a YAML list) of at least ``min_length`` items,
+    else raise ``ValueError``."""
     if isinstance(value, (list, tuple)):
+        if len(value) < min_length:
+            raise ValueError(f"{name} = {list(value)!r} has {len(value)} item(s): give at least {min_length}")
         return list(value)
     example = value if not isinstance(value, str) else value.strip("[] ") or "..."
     raise ValueError(f"{name} = {value!r} must be a list: with papermill pass it as YAML, "
@@ -131,3 +134,12 @@ def known_parameters(namespace, declared):
         raise ValueError(f"unknown parameter{'s' if len(unknown) > 1 else ''} "
                          f"{', '.join(map(repr, unknown))}: this notebook's parameters are "
                          f"{', '.join(sorted(declared))}")
+
+
+def folder(name, value):
+    """Return ``value`` if it is a folder's path (a string or os.PathLike), else raise ``ValueError``."""
+    import os
+
+    if isinstance(value, (str, os.PathLike)) and str(value).strip():
+        return value
+    raise ValueError(f"{name} = {value!r} must be a folder's path (a string, e.g. \"figures\")")
