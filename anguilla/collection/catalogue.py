@@ -142,7 +142,7 @@ NOTEBOOKS = (
         section="5 (beyond)",
         figures="the regime number (f/f1 and the fluid/elastic moment ratio) of the paper's rod and of a juvenile sea lamprey; regime maps of the phase lag, speed and muscle work against stiffness, damping law, muscle strength and N; what decides how far the muscles bend the body (with co-contraction); the viscosity experiment with phase and recruitment feedback and open-loop controls, beside the animals and the immersed-boundary lamprey's complex modes",
         title="Beyond the paper: a lamprey in its own regime",
-        reproduce_time="2 min", test_time="10 s",
+        reproduce_time="2.5 min", test_time="10 s",
     ),
     Notebook(
         file="explore.ipynb",
