@@ -126,6 +126,10 @@ def test_profile_and_named_bodies_refuse_bad_input_by_name():
         bodymod.profile_body([0.0, 0.5, 1.0], [0.01, 0.0, 0.01], length=0.2, n_links=4)
     with pytest.raises(ValueError, match=r"half_width = .* is out of range|half_width.*-0\.01"):
         bodymod.profile_body([0.0, 1.0], [0.01, -0.01], length=0.2)
+    with pytest.raises(ValueError, match=r"depth\[1\] = 0\.001 m is below the section's half-height 0\.01 m there \(s = 1 l\)"):
+        bodymod.profile_body([0.0, 1.0], [0.01, 0.01], depth=[0.01, 0.001], length=0.2)
+    deeper = bodymod.profile_body([0.0, 1.0], [0.01, 0.01], depth=[0.01, 0.02], length=0.2, n_links=4)
+    assert np.all(deeper.depth_nodes >= deeper.a_nodes)  # a fin's depth is accepted
 
 
 def test_simulate_takes_a_body_and_refuses_what_it_would_ignore():

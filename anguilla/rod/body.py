@@ -190,6 +190,15 @@ def profile_body(s, half_width, *, length, half_height=None, depth=None, n_links
     b_table = profile("half_width", half_width)
     a_table = b_table if half_height is None else profile("half_height", half_height)
     d_table = a_table if depth is None else profile("depth", depth)
+    # the section's own added mass is rho pi a^2 (an ellipse moving along b): a fin can add depth, nothing removes it
+    # (issue 35: a depth ten times below the height was accepted, a tenth of the section's added mass)
+    shallow = np.flatnonzero(d_table < a_table)
+    if shallow.size:
+        k = int(shallow[0])
+        raise ValueError(f"depth[{k}] = {float(d_table[k])!r} m is below the section's half-height "
+                         f"{float(a_table[k])!r} m there (s = {s[k]:g} l): the added-mass depth is at least the "
+                         "half-height (the section's own added mass; a median fin only adds to it): give depth >= "
+                         "half_height, or None for the finless section")
     rho = validation.real("density", density, 0.0, low_open=True)
     E = validation.real("youngs_modulus", youngs_modulus, 0.0, low_open=True)
     h = length / n
